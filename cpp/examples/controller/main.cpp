@@ -44,7 +44,7 @@ int main(int argc, char** argv) try {
 
   // Feedback: targets on a circle of 8 cm (in x, y) around the relaxed hand.
   plant.reset();
-  const double gain = 12.0, cocontraction = 0.1, tolerance = 0.02;
+  const double gain = 2.0, integral_gain = 3.0, cocontraction = 0.1, tolerance = 0.02;
   double worst = 0.0;
   myoctl::Timer timer;
   int steps = 0;
@@ -61,7 +61,7 @@ int main(int argc, char** argv) try {
       integral += err * plant.control_dt();
       Vector u(n);
       for (Index i = 0; i < n; ++i) {
-        const double drive = gain * pull.col(i).dot(err) + 8.0 * pull.col(i).dot(integral);
+        const double drive = gain * pull.col(i).dot(err) + integral_gain * pull.col(i).dot(integral);
         u[i] = std::clamp(cocontraction + drive, plant.command_min()[i], plant.command_max()[i]);
       }
       p = hand(plant.step(u));

@@ -35,8 +35,8 @@ PRESETS: dict[str, dict] = {
     # Sim1: 2-DOF arm, 4 Hill muscles, ellipse.
     "sim1": dict(
         model="arm2_muscle4", control_dt=0.04, esn_substeps=2, learn_steps=12000, warmup_steps=100,
-        opt_obs=200, n_units=100, spectral_radius=0.9, input_scale=0.5, sparsity=0.1,
-        max_models=40, max_points=200, n_pred=3, delay=1, min_closeness=0.3, max_displacement=0.0,
+        opt_obs=200, n_units=100, spectral_radius=0.9, input_scale=0.2, sparsity=0.1,
+        max_models=40, max_points=200, n_pred=3, delay=2, min_closeness=0.3, max_displacement=0.0,
         noise_stddev=0.15, noise_hold=4, goal_timeout=20, goal_tolerance=0.01,
         trajectory=dict(kind="ellipse", centre=(0.0, 0.0), semi_major=0.10, semi_minor=0.06, n_points=100),
         goal_enlarge=1.4, n_goals=200, laps=12, eval_laps=10,

@@ -111,6 +111,40 @@ TEST_P(ModelTest, MovesItsMarkerAcrossTheStatedWorkspace) {
   }
 }
 
+// The tracking arms must be well posed for a learner that sees the hand and
+// the muscle lengths only: each command has one resting posture, whatever
+// posture the arm starts from (no snapping to a joint limit under
+// co-contraction, no neutral drift). The distal joints of arm6_muscle12 are
+// soft, hence the 5 s hold.
+class RestingPostureTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RestingPostureTest, EachCommandRestsAtOnePostureWhereverTheArmStarts) {
+  Plant p(GetParam());
+  const Index n = p.n_commands();
+  const int hold = static_cast<int>(std::lround(5.0 / p.control_dt()));
+  const int push = static_cast<int>(std::lround(1.0 / p.control_dt()));
+  Rng rng(3);
+  double worst = 0.0;
+  for (int trial = 0; trial < 5; ++trial) {
+    const Vector u = random_command(p, rng);
+    Vector lo = Vector::Constant(3, INFINITY), hi = Vector::Constant(3, -INFINITY);
+    for (Index start = 0; start < n; ++start) {  // start from each muscle alone at full activation
+      Vector pre = p.command_min();
+      pre[start] = p.command_max()[start];
+      for (int k = 0; k < push; ++k) p.step(pre);
+      for (int k = 0; k < hold; ++k) p.step(u);
+      const Vector x = p.ground_truth().marker_positions.row(p.workspace_marker()).transpose();
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+    worst = std::max(worst, (hi - lo).norm());
+  }
+  EXPECT_LT(worst, 0.01) << GetParam() << ": resting postures of one command spread over " << worst << " m";
+}
+
+INSTANTIATE_TEST_SUITE_P(TrackingArms, RestingPostureTest, ::testing::Values("arm2_muscle4", "arm6_muscle12"),
+                         [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
+
 INSTANTIATE_TEST_SUITE_P(Bundled, ModelTest, ::testing::ValuesIn(kModels),
                          [](const ::testing::TestParamInfo<const char*>& i) { return std::string(i.param); });
 

@@ -11,7 +11,7 @@ VENV := .venv
 VPY := $(VENV)/bin/python
 BUILD := build
 JOBS ?= 2
-DEMO_JOB := muscle_sweep
+DEMO_RUN := tracking --preset sim1
 DEMO_OUT := results/demo
 
 .PHONY: all demo test deps venv configure build deb deb-test clean
@@ -44,8 +44,8 @@ test: build
 
 demo: venv
 	$(VPY) -m pip install -q --no-build-isolation .
-	$(VENV)/bin/myoctl run $(DEMO_JOB) --out $(DEMO_OUT)
-	@echo "demo: results and figures are in $(abspath $(DEMO_OUT))"
+	$(VENV)/bin/myoctl run $(DEMO_RUN) --out $(DEMO_OUT)
+	@echo "demo: result.json and the figures (tracking_laps.png, tracking_xy.png, learning_curve.png) are in $(abspath $(DEMO_OUT))"
 	@echo "demo: the Python package is in $(abspath $(VENV)); try: $(VENV)/bin/myoctl list"
 
 # Builds from a copy of the tracked files so the packages land in build/deb/.

@@ -24,8 +24,9 @@
   postures ends within 4 mm of the same point.
   Commands (4): activations in [0, 1]. Sensors: the four muscle lengths (m, relative to the
   hanging posture: a fixed tendon's length is coef x angle) and
-  the hand marker site (exact, as in the paper's simulation).
-  Reach: the hand moves on a sphere of radius 0.42 m around the joint.
+  the hand marker site (exact, as in the paper's simulation),
+  or the AprilTag on the hand through floor_camera (see below).
+  Reach: the hand moves on a sphere of radius 0.43 m around the joint.
   Workspace (tests/cpp/sim/test_models.cpp, random activations held 0.5 s):
   the hand covers 0.40 x 0.39 x 0.09 m.
   Physics step 2 ms (implicit); default control period 20 ms (myoctl_control_dt).
@@ -37,7 +38,17 @@
   <custom>
     <numeric name="myoctl_control_dt" data="0.02"/>
     <numeric name="myoctl_workspace" data="0.40 0.39 0.09"/>
+    <numeric name="tag:marker_hand" data="0 0.04"/>
   </custom>
+  <!-- The hand carries an AprilTag (tag36h11 id 0, 40 mm black square, 50 mm
+       printed) facing down, seen by "floor_camera" 0.57 m below it, looking
+       up: the camera-in-the-loop variant of the tracking experiment. The tag
+       is a thin box whose +z face lies on the "marker_hand" site (site z =
+       the tag's outward normal, as the vision core expects). -->
+  <asset>
+    <texture name="tag36h11_00000" type="2d" file="textures/tag36h11_00000.png"/>
+    <material name="tag36h11_00000" texture="tag36h11_00000" specular="0" shininess="0" reflectance="0"/>
+  </asset>
   <default>
     <joint damping="0.3" armature="0.01"/>
     <geom rgba="0.7 0.7 0.75 1" contype="0" conaffinity="0"/>
@@ -47,13 +58,17 @@
   </default>
   <worldbody>
     <light pos="0 0 2" dir="0 0 -1"/>
+    <light pos="0.3 0.3 0.1" dir="-0.3 -0.3 0.9" diffuse="0.6 0.6 0.6"/>
+    <camera name="floor_camera" pos="0 0 0" fovy="55" xyaxes="1 0 0 0 -1 0"/>
     <body name="upper" pos="0 0 1.0">
       <geom name="upper_geom" type="capsule" fromto="0 0 0.4 0 0 0" size="0.03"/>
       <body name="lower" pos="0 0 0">
         <joint name="joint_x" type="hinge" axis="0 1 0" range="-1 1"/>
         <joint name="joint_y" type="hinge" axis="-1 0 0" range="-1 1"/>
         <geom name="lower_geom" type="capsule" fromto="0 0 0 0 0 -0.4" size="0.025" mass="1"/>
-        <site name="marker_hand" pos="0 0 -0.42" size="0.015" rgba="0.1 0.6 0.1 1"/>
+        <geom name="tag_hand" type="box" pos="0 0 -0.42975" xyaxes="1 0 0 0 -1 0" size="0.025 0.025 0.00025"
+              material="tag36h11_00000" rgba="1 1 1 1" mass="0"/>
+        <site name="marker_hand" pos="0 0 -0.43" xyaxes="1 0 0 0 -1 0" size="0.015" rgba="0.1 0.6 0.1 0"/>
       </body>
     </body>
   </worldbody>

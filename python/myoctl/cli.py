@@ -25,6 +25,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except (ValueError, NotImplementedError) as e:
         print(f"myoctl run: {e}", file=sys.stderr)
         return 2
+    if result.get("summary"):
+        print(f"{args.name}: {result['summary']}")
     print(f"{args.name}: results in {os.path.abspath(out)} ({result['result']})")
     return 0
 

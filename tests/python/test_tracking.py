@@ -1,7 +1,9 @@
-"""The tracking experiment's plumbing: determinism, missing markers, outputs.
+"""The tracking experiment: it learns (quick run, stated bound), determinism,
+missing markers, the camera variant, outputs.
 
-The paper-level numbers (relative RMSE 0.15 / 0.3) are measured by
-`myoctl run tracking` itself, not asserted here.
+The paper-level numbers (relative RMSE 0.15 / 0.3 on the full presets, the
+ablation p-values) are measured by `myoctl run tracking` itself and reported
+in the README, not asserted here.
 """
 import json
 
@@ -16,6 +18,29 @@ def tiny_config():
     cfg = tracking.preset_config("sim1", quick=True)
     cfg.update(learn_steps=150, warmup_steps=20, opt_obs=40, n_units=30, laps=2, eval_laps=1)
     return cfg
+
+
+def test_quick_sim1_learns_to_track_the_ellipse():
+    # Stated bound: on --quick (3,000 babbling steps, about 2 s) the learner
+    # tracks within 0.15 of the semi-major axis (median of three seeds, none
+    # worse than 0.3). A hand resting at the ellipse's centre scores about 0.8;
+    # the relaxed arm's commands alone cannot follow the ellipse at all.
+    cfg = tracking.preset_config("sim1", quick=True)
+    runs = [tracking.run_once(cfg, "full", seed=s) for s in range(3)]
+    rel = sorted(r["rmse_relative"] for r in runs)
+    assert rel[1] < 0.15, rel
+    assert rel[-1] < 0.3, rel
+    still = np.linalg.norm(runs[0]["traces"]["target_xy"] - runs[0]["traces"]["trajectory"].mean(axis=0), axis=1)
+    assert np.sqrt(np.mean(still ** 2)) / 0.10 > 0.6  # what "not moving" would score
+
+
+def test_camera_variant_sees_the_tag_every_frame_and_other_presets_refuse():
+    cfg = tiny_config()
+    r = tracking.run_once(cfg, "full", seed=0, camera=True)
+    assert r["missing_fraction"] == 0.0
+    assert np.isfinite(r["rmse_m"])
+    with pytest.raises(ValueError, match="no camera view"):
+        tracking.run_once(tracking.preset_config("sim2", quick=True), "full", seed=0, camera=True)
 
 
 def test_same_seed_same_run_and_another_seed_differs():

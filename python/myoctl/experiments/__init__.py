@@ -27,8 +27,7 @@ class Experiment:
 EXPERIMENTS: tuple[Experiment, ...] = (
     Experiment(
         "muscle_sweep",
-        "plant check: each muscle of arm2_muscle4 in turn, hand displacement and workspace "
-        "(built-in job until 'tracking' lands)",
+        "plant check: each muscle of arm2_muscle4 in turn, hand displacement and workspace",
         "myoctl.experiments.muscle_sweep",
     ),
     Experiment(

@@ -21,7 +21,7 @@ from __future__ import annotations
 import copy
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing import get_context
 
 import numpy as np
@@ -40,13 +40,14 @@ PRESETS: dict[str, dict] = {
         noise_stddev=0.15, noise_hold=4, goal_timeout=20, goal_tolerance=0.01,
         trajectory=dict(kind="ellipse", centre=(0.0, 0.0), semi_major=0.10, semi_minor=0.06, n_points=100),
         goal_enlarge=1.4, n_goals=200, laps=12, eval_laps=10,
+        camera="floor_camera", hand_marker="marker_hand",
     ),
     # Sim2: 6-DOF arm, 12 Hill muscles, ellipse.
     "sim2": dict(
         model="arm6_muscle12", control_dt=0.06, esn_substeps=2, learn_steps=30000, warmup_steps=150,
-        opt_obs=300, n_units=150, spectral_radius=0.9, input_scale=0.5, sparsity=0.1,
-        max_models=60, max_points=200, n_pred=3, delay=1, min_closeness=0.3, max_displacement=0.0,
-        noise_stddev=0.15, noise_hold=4, goal_timeout=20, goal_tolerance=0.015,
+        opt_obs=300, n_units=150, spectral_radius=0.9, input_scale=0.2, sparsity=0.1,
+        max_models=60, max_points=400, n_pred=3, delay=3, min_closeness=0.3, max_displacement=0.0,
+        noise_stddev=0.1, noise_hold=4, goal_timeout=20, goal_tolerance=0.015,
         trajectory=dict(kind="ellipse", centre=(0.0, 0.0), semi_major=0.15, semi_minor=0.09, n_points=100),
         goal_enlarge=1.4, n_goals=300, laps=12, eval_laps=10,
     ),
@@ -61,7 +62,7 @@ PRESETS: dict[str, dict] = {
     ),
 }
 
-QUICK = dict(learn_steps=1500, laps=3, eval_laps=2)
+QUICK = dict(learn_steps=3000, laps=3, eval_laps=2)
 
 
 def preset_config(preset: str, quick: bool = False) -> dict:
@@ -125,24 +126,34 @@ def babbling_config(cfg: dict, variant: str, seed: int) -> control.GoalBabblingC
 
 
 class _HandSensor:
-    """Hand position in the task plane: the marker site, or the AprilTag seen by the camera."""
+    """Hand position in the task plane: the marker site, or the AprilTag seen by the camera.
 
-    def __init__(self, plant, camera: bool):
+    With the camera, one frame is rendered and detected per control step; a
+    frame where the tag is not detected gives NaN (the learner forms no
+    learning pair across it).
+    """
+
+    def __init__(self, plant, cfg: dict, camera: bool):
         self.plant = plant
         self.observer = None
         if camera:
+            if not cfg.get("camera"):
+                with_camera = ", ".join(k for k, v in PRESETS.items() if v.get("camera"))
+                raise ValueError(f"preset {cfg['preset']!r} has no camera view of the hand; "
+                                 f"--camera works with: {with_camera}")
             from .. import vision
 
-            self.observer = vision.MarkerObserver(plant, camera="", width=640, height=480)
+            self.marker = cfg["hand_marker"]
+            self.observer = vision.MarkerObserver(plant, camera=cfg["camera"], width=640, height=480,
+                                                  markers=[self.marker])
 
     def position(self, obs) -> np.ndarray:
         if self.observer is None:
             return obs.marker_positions[0, :2].copy()
-        frame = self.observer.observe()
-        pose = next(iter(frame.poses.values()), None)
+        pose = self.observer.observe().poses.get(self.marker)
         if pose is None:
-            return np.full(2, np.nan)  # not seen this frame: the learner skips it
-        return np.asarray(pose.position)[:2].copy()
+            return np.full(2, np.nan)  # not seen this frame
+        return np.asarray(pose["position"])[:2].copy()
 
 
 def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = False,
@@ -150,7 +161,7 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
     """One learning run and its tracking evaluation; returns metrics and traces."""
     substeps = cfg["esn_substeps"]
     plant = sim.Plant(cfg["model"], control_dt=cfg["control_dt"] / substeps, seed=seed)
-    hand = _HandSensor(plant, camera)
+    hand = _HandSensor(plant, cfg, camera)
     n_sensors = plant.n_commands
     relaxed = plant.command_min.copy()
     obs = plant.observe()
@@ -177,8 +188,9 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
         try:
             from tqdm import tqdm
 
+            # disable=None: no bar when stderr is not a terminal (logs, CI)
             bar = tqdm(total=learner.learning_steps_total, desc=f"{cfg['preset']}/{variant}/seed{seed}",
-                       unit="step", leave=False)
+                       unit="step", leave=False, mininterval=0.5, disable=None)
         except ImportError:
             bar = None
 
@@ -187,11 +199,17 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
     goal_dist = []
     t_stage = time.perf_counter()
     stage = learner.stage
+    fit_s = float("nan")
     while learner.stage != control.BabblingStage.TRACK:
         pos = advance(u)
+        before = learner.stage
         t0 = time.perf_counter()
         u = learner.learn_step(sensors, pos)
-        ctrl_time.append(time.perf_counter() - t0)
+        dt = time.perf_counter() - t0
+        if before == control.BabblingStage.COLLECT and learner.stage != before:
+            fit_s = dt  # this step fitted the hyperparameters: reported apart
+        elif before == control.BabblingStage.BABBLE:
+            ctrl_time.append(dt)
         if learner.stage == control.BabblingStage.BABBLE:
             goal_dist.append(float(np.linalg.norm(pos - learner.goal)))
         if learner.stage != stage:
@@ -235,8 +253,10 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
         "n_learned": int(learner.n_learned),
         "fit_log_marginal_likelihood": learner.fit_log_marginal_likelihood,
         "stage_time_s": stage_time,
+        # Babbling and tracking steps (predict + learn); the one-off fit apart.
         "control_step_ms": {"mean": 1e3 * float(ctrl_time.mean()), "p99": 1e3 * float(np.percentile(ctrl_time, 99)),
                             "max": 1e3 * float(ctrl_time.max())},
+        "hyperparameter_fit_s": fit_s,
         "control_dt_s": cfg["control_dt"],
         "traces": {"hand_xy": hand_xy, "target_xy": target_xy, "trajectory": traj, "goal_dist": np.asarray(goal_dist),
                    "points_per_lap": n},
@@ -311,13 +331,21 @@ def _run_variant(args):
     return _summary(run_once(cfg, variant, seed, camera=False, progress=False))
 
 
-def ablation(cfg: dict, seeds: int, base_seed: int, workers: int) -> dict:
+def ablation(cfg: dict, seeds: int, base_seed: int, workers: int, progress: bool = False) -> dict:
     """Every variant over ``seeds`` seeds in parallel processes; Welch's t-test vs full."""
     from scipy import stats
 
     jobs = [(cfg, v, base_seed + s) for v in VARIANTS for s in range(seeds)]
+    results = []
     with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        results = list(pool.map(_run_variant, jobs))
+        futures = [pool.submit(_run_variant, j) for j in jobs]
+        for f in as_completed(futures):
+            r = f.result()
+            results.append(r)
+            if progress:
+                print(f"ablation {len(results)}/{len(jobs)}: {r['variant']} seed {r['seed']}: "
+                      f"relative RMSE {r['rmse_relative']:.3f}", flush=True)
+    results.sort(key=lambda r: (VARIANTS.index(r["variant"]), r["seed"]))
     by_variant = {v: [r for r in results if r["variant"] == v] for v in VARIANTS}
     table = {}
     full = np.array([r["rmse_relative"] for r in by_variant["full"]])
@@ -365,10 +393,18 @@ def run(out_dir: str, seed: int = 0, quick: bool = False, preset: str = "sim1", 
         if seeds < 2:
             raise ValueError(f"--seeds must be >= 2 for the ablation t-tests, got {seeds}")
         t1 = time.perf_counter()
-        metrics["ablation"] = ablation(cfg, seeds, seed, workers)
+        metrics["ablation"] = ablation(cfg, seeds, seed, workers, progress)
         timing["ablation"] = time.perf_counter() - t1
         figures.append(_ablation_figure(out_dir, cfg, metrics["ablation"]))
     config = dict(cfg, camera=camera, ablate=ablate, seeds=seeds if ablate else None, quick=quick)
     path = write_result(out_dir, "tracking", config=config, seed=seed, metrics=metrics, timing=timing,
                         figures=figures)
-    return {"result": path, "metrics": metrics}
+    summary = (f"preset {preset}: relative tracking RMSE {metrics['rmse_relative']:.3f} "
+               f"({1e3 * metrics['rmse_m']:.1f} mm over {cfg['eval_laps']} laps), "
+               f"{metrics['control_step_ms']['mean']:.2f} ms per control step of {1e3 * cfg['control_dt']:.0f} ms, "
+               f"{timing['main_run']:.1f} s wall")
+    if ablate:
+        summary += "; ablation " + ", ".join(
+            f"{v} {metrics['ablation'][v]['mean']:.3f} (p={metrics['ablation'][v]['welch_p']:.1e})"
+            for v in VARIANTS[1:])
+    return {"result": path, "metrics": metrics, "summary": summary}

@@ -52,12 +52,14 @@ PRESETS: dict[str, dict] = {
         goal_enlarge=1.4, n_goals=300, laps=12, eval_laps=10,
     ),
     # Real: the 7-DOF arm with 17 PAMs, figure 8 in 2-D with 150 goal points.
+    # Commands are pressures in bar (0..6): the exploration noise is in bar too.
     "real": dict(
         model="arm7_pam17", control_dt=0.1, esn_substeps=2, learn_steps=15000, warmup_steps=150,
         opt_obs=300, n_units=150, spectral_radius=0.9, input_scale=0.5, sparsity=0.1,
-        max_models=60, max_points=200, n_pred=3, delay=2, min_closeness=0.3, max_displacement=0.0,
-        noise_stddev=0.1, noise_hold=4, goal_timeout=20, goal_tolerance=0.015,
+        max_models=60, max_points=400, n_pred=3, delay=3, min_closeness=0.3, max_displacement=0.0,
+        noise_stddev=0.5, noise_hold=4, goal_timeout=20, goal_tolerance=0.015,
         trajectory=dict(kind="figure_eight", centre=(0.0, 0.0), half_width=0.12, half_height=0.08, n_points=150),
+        trajectory_origin="workspace",
         goal_enlarge=1.3, n_goals=300, laps=12, eval_laps=10,
     ),
 }
@@ -84,6 +86,33 @@ def _trajectory(cfg: dict, home_xy: np.ndarray) -> np.ndarray:
     if kind == "figure_eight":
         return trajectories.figure_eight(centre, t["half_width"], t["half_height"], t["n_points"])
     raise ValueError(f"unknown trajectory kind {kind!r}")
+
+
+def _trajectory_origin(plant, cfg: dict, seed: int) -> np.ndarray:
+    """Where the trajectory's centre offset is measured from (task plane).
+
+    "relaxed": the hand at rest with every muscle relaxed (the symmetric
+    hanging arms). "workspace": the mean hand position over 40 random
+    commands held 0.5 s each, for arms whose relaxed posture lies at the edge
+    of what they reach (the PAM arm hangs against its reach limits).
+    """
+    relaxed = plant.command_min.copy()
+    origin = cfg.get("trajectory_origin", "relaxed")
+    if origin == "relaxed":
+        for _ in range(25):
+            obs = plant.step(relaxed)
+        return obs.marker_positions[0, :2].copy()
+    if origin == "workspace":
+        rng = np.random.default_rng(seed)
+        hold = max(1, int(round(0.5 / plant.control_dt)))
+        points = []
+        for _ in range(40):
+            u = rng.uniform(plant.command_min, plant.command_max)
+            for _ in range(hold):
+                obs = plant.step(u)
+            points.append(obs.marker_positions[0, :2].copy())
+        return np.mean(points, axis=0)
+    raise ValueError(f"unknown trajectory_origin {origin!r}; known: relaxed, workspace")
 
 
 def _semi_major(cfg: dict) -> float:
@@ -165,10 +194,11 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
     n_sensors = plant.n_commands
     relaxed = plant.command_min.copy()
     obs = plant.observe()
+    traj = _trajectory(cfg, _trajectory_origin(plant, cfg, seed))
+    plant.reset()
+    obs = plant.observe()
     for _ in range(25):  # settle at the relaxed posture
         obs = plant.step(relaxed)
-    home_xy = obs.marker_positions[0, :2].copy()
-    traj = _trajectory(cfg, home_xy)
     goals = trajectories.goal_set(traj, cfg["goal_enlarge"], cfg["n_goals"], seed)
     learner = control.GoalBabbling(n_sensors, 2, plant.command_min, plant.command_max, goals,
                                    babbling_config(cfg, variant, seed))
@@ -196,7 +226,7 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
 
     stage_time = {}
     ctrl_time = []
-    goal_dist = []
+    goal_dist, goal_start, last_goal = [], [], None
     t_stage = time.perf_counter()
     stage = learner.stage
     fit_s = float("nan")
@@ -211,7 +241,10 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
         elif before == control.BabblingStage.BABBLE:
             ctrl_time.append(dt)
         if learner.stage == control.BabblingStage.BABBLE:
-            goal_dist.append(float(np.linalg.norm(pos - learner.goal)))
+            goal = learner.goal
+            goal_start.append(last_goal is None or not np.array_equal(goal, last_goal))
+            goal_dist.append(float(np.linalg.norm(pos - goal)))
+            last_goal = goal.copy()
         if learner.stage != stage:
             now = time.perf_counter()
             stage_time[stage.name.lower()] = now - t_stage
@@ -258,9 +291,33 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
                             "max": 1e3 * float(ctrl_time.max())},
         "hyperparameter_fit_s": fit_s,
         "control_dt_s": cfg["control_dt"],
+        "babbling_closest_approach_m": _closest_approach_summary(goal_dist, goal_start),
         "traces": {"hand_xy": hand_xy, "target_xy": target_xy, "trajectory": traj, "goal_dist": np.asarray(goal_dist),
+                   "goal_start": np.asarray(goal_start, bool),
                    "points_per_lap": n},
     }
+
+
+def _closest_approaches(goal_dist, goal_start) -> tuple[np.ndarray, np.ndarray]:
+    """Per babbling goal: the step it ended at and how close the hand came to it."""
+    d = np.asarray(goal_dist, float)
+    starts = np.flatnonzero(np.asarray(goal_start, bool))
+    if len(d) == 0 or len(starts) == 0:
+        return np.zeros(0), np.zeros(0)
+    ends = np.append(starts[1:], len(d))
+    closest = np.array([np.nanmin(d[a:b]) if np.isfinite(d[a:b]).any() else np.nan for a, b in zip(starts, ends)])
+    return ends, closest
+
+
+def _closest_approach_summary(goal_dist, goal_start) -> dict:
+    """Mean closest approach to the babbling goals in the first and last tenth of babbling:
+    the learning curve in two numbers."""
+    _, closest = _closest_approaches(goal_dist, goal_start)
+    k = max(1, len(closest) // 10)
+    if len(closest) < 2:
+        return {"first_tenth": float("nan"), "last_tenth": float("nan"), "goals": int(len(closest))}
+    return {"first_tenth": float(np.nanmean(closest[:k])), "last_tenth": float(np.nanmean(closest[-k:])),
+            "goals": int(len(closest))}
 
 
 def _figures(out_dir: str, cfg: dict, r: dict) -> list[str]:
@@ -301,15 +358,17 @@ def _figures(out_dir: str, cfg: dict, r: dict) -> list[str]:
     fig.savefig(os.path.join(out_dir, "tracking_xy.png"), dpi=120)
     plt.close(fig)
     names.append("tracking_xy.png")
-    # Learning curve: distance to the babbling goal, and RMSE per tracking lap.
+    # Learning curve: how close the hand gets to each babbling goal, and RMSE per tracking lap.
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
-    gd = tr["goal_dist"]
-    if len(gd):
-        w = max(1, len(gd) // 100)
-        smooth = np.convolve(gd, np.ones(w) / w, mode="valid")
-        axes[0].plot(np.arange(len(smooth)) + w, 1e3 * smooth)
+    ends, closest = _closest_approaches(tr["goal_dist"], tr["goal_start"])
+    if len(closest):
+        w = max(1, len(closest) // 40)
+        smooth = np.convolve(np.nan_to_num(closest, nan=np.nanmean(closest)), np.ones(w) / w, mode="valid")
+        axes[0].plot(ends, 1e3 * closest, ".", ms=2, alpha=0.3, color="tab:gray")
+        axes[0].plot(ends[w - 1:], 1e3 * smooth, color="tab:blue", label=f"running mean of {w} goals")
+        axes[0].legend(loc="upper right")
     axes[0].set_xlabel("babbling step")
-    axes[0].set_ylabel("distance to goal (mm, running mean)")
+    axes[0].set_ylabel("closest approach to the goal (mm)")
     axes[0].set_title("goal babbling")
     axes[1].plot(np.arange(1, len(r["lap_rmse_m"]) + 1), 1e3 * np.asarray(r["lap_rmse_m"]), "o-")
     axes[1].set_xlabel("tracking lap")

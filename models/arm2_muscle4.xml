@@ -18,10 +18,11 @@
   small sphere lost the stretched muscle's moment arm and worked on the
   descending limb: co-contraction snapped the arm to a joint limit and the
   resting posture depended on where the arm came from.)
-  Measured (tests/cpp/sim/test_models.cpp): one muscle alone at activation
+  Measured, held 2 s from rest: one muscle alone at activation
   0.1 / 0.25 / 0.5 / 1 moves the hand 0.05 / 0.11 / 0.17 / 0.25 m sideways
-  (graded, not bang-bang); a random command held from different start
-  postures ends within 4 mm of the same point.
+  (graded, not bang-bang). A random command held from different start
+  postures ends within 4 mm of the same point (tests/cpp/sim/test_models.cpp
+  asserts 1 cm).
   Commands (4): activations in [0, 1]. Sensors: the four muscle lengths (m, relative to the
   hanging posture: a fixed tendon's length is coef x angle) and
   the hand marker site (exact, as in the paper's simulation),

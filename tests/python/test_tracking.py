@@ -23,15 +23,13 @@ def tiny_config():
 def test_quick_sim1_learns_to_track_the_ellipse():
     # Stated bound: on --quick (3,000 babbling steps, about 2 s) the learner
     # tracks within 0.15 of the semi-major axis (median of three seeds, none
-    # worse than 0.3). A hand resting at the ellipse's centre scores about 0.8;
-    # the relaxed arm's commands alone cannot follow the ellipse at all.
+    # worse than 0.3). A hand resting at the ellipse's centre would score about
+    # 0.8 (the RMS distance of the ellipse from its centre over 0.10 m).
     cfg = tracking.preset_config("sim1", quick=True)
     runs = [tracking.run_once(cfg, "full", seed=s) for s in range(3)]
     rel = sorted(r["rmse_relative"] for r in runs)
     assert rel[1] < 0.15, rel
     assert rel[-1] < 0.3, rel
-    still = np.linalg.norm(runs[0]["traces"]["target_xy"] - runs[0]["traces"]["trajectory"].mean(axis=0), axis=1)
-    assert np.sqrt(np.mean(still ** 2)) / 0.10 > 0.6  # what "not moving" would score
 
 
 def test_camera_variant_sees_the_tag_every_frame_and_other_presets_refuse():

@@ -88,31 +88,25 @@ def _trajectory(cfg: dict, home_xy: np.ndarray) -> np.ndarray:
     raise ValueError(f"unknown trajectory kind {kind!r}")
 
 
-def _trajectory_origin(plant, cfg: dict, seed: int) -> np.ndarray:
-    """Where the trajectory's centre offset is measured from (task plane).
-
-    "relaxed": the hand at rest with every muscle relaxed (the symmetric
-    hanging arms). "workspace": the mean hand position over 40 random
-    commands held 0.5 s each, for arms whose relaxed posture lies at the edge
-    of what they reach (the PAM arm hangs against its reach limits).
-    """
+def _settle_relaxed(plant, steps: int = 25):
+    """Every muscle relaxed for ``steps`` control periods; returns the last observation."""
     relaxed = plant.command_min.copy()
-    origin = cfg.get("trajectory_origin", "relaxed")
-    if origin == "relaxed":
-        for _ in range(25):
-            obs = plant.step(relaxed)
-        return obs.marker_positions[0, :2].copy()
-    if origin == "workspace":
-        rng = np.random.default_rng(seed)
-        hold = max(1, int(round(0.5 / plant.control_dt)))
-        points = []
-        for _ in range(40):
-            u = rng.uniform(plant.command_min, plant.command_max)
-            for _ in range(hold):
-                obs = plant.step(u)
-            points.append(obs.marker_positions[0, :2].copy())
-        return np.mean(points, axis=0)
-    raise ValueError(f"unknown trajectory_origin {origin!r}; known: relaxed, workspace")
+    for _ in range(steps):
+        obs = plant.step(relaxed)
+    return obs
+
+
+def _workspace_centre(plant, seed: int) -> np.ndarray:
+    """Mean hand position (task plane) over 40 random commands held 0.5 s each."""
+    rng = np.random.default_rng(seed)
+    hold = max(1, int(round(0.5 / plant.control_dt)))
+    points = []
+    for _ in range(40):
+        u = rng.uniform(plant.command_min, plant.command_max)
+        for _ in range(hold):
+            obs = plant.step(u)
+        points.append(obs.marker_positions[0, :2].copy())
+    return np.mean(points, axis=0)
 
 
 def _semi_major(cfg: dict) -> float:
@@ -163,7 +157,6 @@ class _HandSensor:
     """
 
     def __init__(self, plant, cfg: dict, camera: bool):
-        self.plant = plant
         self.observer = None
         if camera:
             if not cfg.get("camera"):
@@ -193,12 +186,19 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
     hand = _HandSensor(plant, cfg, camera)
     n_sensors = plant.n_commands
     relaxed = plant.command_min.copy()
-    obs = plant.observe()
-    traj = _trajectory(cfg, _trajectory_origin(plant, cfg, seed))
-    plant.reset()
-    obs = plant.observe()
-    for _ in range(25):  # settle at the relaxed posture
-        obs = plant.step(relaxed)
+    # The trajectory's centre offset is measured from the relaxed hand (the
+    # symmetric hanging arms) or, for an arm whose relaxed posture lies at the
+    # edge of its reach (the PAM arm), from the centre of what it reaches.
+    origin = cfg.get("trajectory_origin", "relaxed")
+    if origin == "workspace":
+        traj = _trajectory(cfg, _workspace_centre(plant, seed))
+        plant.reset()
+        obs = _settle_relaxed(plant)
+    elif origin == "relaxed":
+        obs = _settle_relaxed(plant)
+        traj = _trajectory(cfg, obs.marker_positions[0, :2].copy())
+    else:
+        raise ValueError(f"unknown trajectory_origin {origin!r}; known: relaxed, workspace")
     goals = trajectories.goal_set(traj, cfg["goal_enlarge"], cfg["n_goals"], seed)
     learner = control.GoalBabbling(n_sensors, 2, plant.command_min, plant.command_max, goals,
                                    babbling_config(cfg, variant, seed))

@@ -49,6 +49,9 @@
   <asset>
     <texture name="tag36h11_00000" type="2d" file="textures/tag36h11_00000.png"/>
     <material name="tag36h11_00000" texture="tag36h11_00000" specular="0" shininess="0" reflectance="0"/>
+    <!-- A checkered floor, seen only in rollout videos (no contacts: contype 0). -->
+    <texture name="floor_grid" type="2d" builtin="checker" rgb1="0.26 0.27 0.29" rgb2="0.34 0.35 0.38" width="256" height="256"/>
+    <material name="floor_grid" texture="floor_grid" texrepeat="10 10" specular="0" reflectance="0"/>
   </asset>
   <default>
     <joint damping="0.3" armature="0.01"/>
@@ -58,9 +61,12 @@
     <muscle ctrllimited="true" ctrlrange="0 1" force="80" range="0.65 1.0" lmin="0.5" lmax="1.6" timeconst="0.02 0.06"/>
   </default>
   <worldbody>
+    <geom name="floor" type="plane" pos="0 0 -0.01" size="1.0 1.0 0.01" material="floor_grid" rgba="1 1 1 1" contype="0" conaffinity="0"/>
     <light pos="0 0 2" dir="0 0 -1"/>
     <light pos="0.3 0.3 0.1" dir="-0.3 -0.3 0.9" diffuse="0.6 0.6 0.6"/>
     <camera name="floor_camera" pos="0 0 0" fovy="55" xyaxes="1 0 0 0 -1 0"/>
+    <!-- "overview": an oblique view of the whole arm for rollout videos (--video). -->
+    <camera name="overview" pos="0.75 -0.75 1.25" fovy="45" xyaxes="0.7071 0.7071 0 -0.2762 0.2762 0.9206"/>
     <body name="upper" pos="0 0 1.0">
       <geom name="upper_geom" type="capsule" fromto="0 0 0.4 0 0 0" size="0.03"/>
       <body name="lower" pos="0 0 0">

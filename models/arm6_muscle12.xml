@@ -40,8 +40,16 @@
     <tendon width="0.005" rgba="0.8 0.3 0.3 1"/>
     <muscle ctrllimited="true" ctrlrange="0 1" range="0.65 1.0" lmin="0.5" lmax="1.6" timeconst="0.02 0.06"/>
   </default>
+  <asset>
+    <!-- A checkered floor, seen only in rollout videos (no contacts: contype 0). -->
+    <texture name="floor_grid" type="2d" builtin="checker" rgb1="0.26 0.27 0.29" rgb2="0.34 0.35 0.38" width="256" height="256"/>
+    <material name="floor_grid" texture="floor_grid" texrepeat="10 10" specular="0" reflectance="0"/>
+  </asset>
   <worldbody>
+    <geom name="floor" type="plane" pos="0 0 0.0" size="1.2 1.2 0.01" material="floor_grid" rgba="1 1 1 1" contype="0" conaffinity="0"/>
     <light pos="0 0 2.5" dir="0 0 -1"/>
+    <!-- "overview": an oblique view of the whole arm for rollout videos (--video). -->
+    <camera name="overview" pos="1.25 -1.25 1.55" fovy="45" xyaxes="0.7071 0.7071 0 -0.2603 0.2603 0.9298"/>
     <body name="upper" pos="0 0 1.2">
       <geom name="upper_geom" type="capsule" fromto="0 0 0.3 0 0 0" size="0.03"/>
       <body name="seg1" pos="0 0 0">

@@ -90,10 +90,16 @@
   <asset>
     <texture name="tag36h11_00010" type="2d" file="textures/tag36h11_00010.png"/>
     <material name="tag36h11_00010" texture="tag36h11_00010" specular="0" shininess="0" reflectance="0"/>
+    <!-- A checkered floor, seen only in rollout videos (no contacts: contype 0). -->
+    <texture name="floor_grid" type="2d" builtin="checker" rgb1="0.26 0.27 0.29" rgb2="0.34 0.35 0.38" width="256" height="256"/>
+    <material name="floor_grid" texture="floor_grid" texrepeat="10 10" specular="0" reflectance="0"/>
   </asset>
   <worldbody>
+    <geom name="floor" type="plane" pos="0 0 0.0" size="1.5 1.5 0.01" material="floor_grid" rgba="1 1 1 1" contype="0" conaffinity="0"/>
     <light pos="0.5 0 2.5" dir="0 0 -1"/>
     <light pos="1.5 -1 2" dir="-1 0.5 -1"/>
+    <!-- "overview": an oblique view of the whole robot for rollout videos (--video). -->
+    <camera name="overview" pos="1.6 -1.4 1.7" fovy="45" xyaxes="0.6 0.8 0 -0.2473 0.1855 0.9510"/>
     <body name="torso" pos="0 0 0">
       <geom name="torso_geom" type="box" pos="0 0 1.15" size="0.1 0.17 0.3" rgba="0.45 0.45 0.5 1"/>
       <geom name="neck" type="capsule" fromto="0 0 1.45 0 0 1.55" size="0.04" rgba="0.45 0.45 0.5 1"/>

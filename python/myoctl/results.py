@@ -1,7 +1,9 @@
-"""Experiment output: one folder per run with result.json and PNG figures.
+"""Experiment output: one folder per run with result.json, config.toml and PNG figures.
 
-Every experiment writes its config, seed, metrics, timing and the versions of
-everything that produced it, so a result can be traced and reproduced.
+Every experiment records its resolved config, seed, metrics, timing, the
+versions of everything that produced it and the machine, so a result can be
+traced and rerun. Files are written to a temporary name and renamed into
+place, so an interrupted write never leaves a half-written result.
 """
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ import math
 import os
 import platform
 import sys
+import tempfile
 from typing import Any, Mapping
 
 import numpy as np
@@ -28,44 +31,81 @@ def versions() -> dict[str, str]:
     }
 
 
-def _jsonable(value: Any) -> Any:
+def cpu_model() -> str:
+    """The CPU's model name from /proc/cpuinfo, else what platform knows."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def machine() -> dict:
+    """Platform, CPU, cores, memory, Python and the load average now (the machine may be shared)."""
+    try:
+        memory_gib = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30
+    except (ValueError, OSError):
+        memory_gib = float("nan")
+    return {"platform": platform.platform(), "cpu": cpu_model(), "cores": os.cpu_count(),
+            "memory_gib": round(memory_gib, 1), "python": sys.version.split()[0],
+            "load_average": list(os.getloadavg())}
+
+
+def jsonable(value: Any) -> Any:
+    """``value`` with numpy types as plain ones and NaN/Inf as None (JSON has neither)."""
     if isinstance(value, Mapping):
-        return {str(k): _jsonable(v) for k, v in value.items()}
+        return {str(k): jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
+        return [jsonable(v) for v in value]
     if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
+        return jsonable(value.tolist())
     if isinstance(value, (np.floating, float)):
         v = float(value)
-        return v if math.isfinite(v) else None  # JSON has no NaN/Inf
-    if isinstance(value, (np.integer,)):
+        return v if math.isfinite(v) else None
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.integer):
         return int(value)
     return value
 
 
-def write_result(out_dir: str, experiment: str, *, config: Mapping[str, Any], seed: int,
-                 metrics: Mapping[str, Any], timing: Mapping[str, float],
-                 figures: list[str]) -> str:
-    """Writes ``out_dir/result.json`` and returns its path.
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
-    ``figures`` are file names (relative to ``out_dir``) already written.
-    """
-    os.makedirs(out_dir, exist_ok=True)
-    doc = {
-        "experiment": experiment,
-        "seed": seed,
-        "config": config,
-        "metrics": metrics,
-        "timing_s": timing,
-        "figures": figures,
-        "versions": versions(),
-        "command": sys.argv,
-    }
-    path = os.path.join(out_dir, "result.json")
-    with open(path, "w", encoding="utf-8") as f:
-        json.dump(_jsonable(doc), f, indent=2, sort_keys=False)
-        f.write("\n")
-    return path
+
+def make_temp_dir(target: str, tag: str = "tmp") -> str:
+    """A new hidden folder beside ``target`` (same file system, so a rename moves it
+    into place), with the permissions of a plain mkdir (mkdtemp's are 0700)."""
+    folder = os.path.dirname(os.path.abspath(target))
+    tmp = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.{tag}-", dir=folder)
+    os.chmod(tmp, 0o777 & ~_umask())
+    return tmp
+
+
+def write_text_atomic(path: str, text: str) -> None:
+    """Writes ``path`` through a unique temporary file in the same folder and a rename."""
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=f".{os.path.basename(path)}.", suffix=".tmp", dir=folder)
+    try:
+        os.chmod(tmp, 0o666 & ~_umask())
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_json_atomic(path: str, doc: Any) -> None:
+    write_text_atomic(path, json.dumps(jsonable(doc), indent=2) + "\n")
 
 
 def figure_backend() -> None:

@@ -63,7 +63,7 @@ def test_cli_refuses_an_experiment_that_has_not_landed(tmp_path):
     out = subprocess.run([sys.executable, "-m", "myoctl", "run", pending[0].name, "--out", str(tmp_path)],
                          capture_output=True, text=True)
     assert out.returncode == 2
-    assert "cannot run yet" in out.stderr
+    assert "cannot run yet" in out.stderr and "issue" in out.stderr
 
 
 def test_builtin_job_writes_result_and_figure(tmp_path):

@@ -163,7 +163,7 @@ def test_tagged_markers_and_cameras_for_the_vision_core():
     assert all(m.tag_size == 0.06 for m in arm.markers)
     assert arm.markers[0].name == "marker_base" and arm.markers[0].body == "base"
     hand = sim.Plant("arm7_pam17")
-    assert hand.camera_names == ["head_camera"]
+    assert hand.camera_names == ["overview", "head_camera"]  # overview: for rollout videos
     assert hand.markers[0].tag_id == 10
 
 

@@ -11,13 +11,15 @@ import numpy as np
 import pytest
 
 from myoctl import control, sim, trajectories
+from myoctl.config import with_overrides
 from myoctl.experiments import tracking
 
 
-def tiny_config():
-    cfg = tracking.preset_config("sim1", quick=True)
-    cfg.update(learn_steps=150, warmup_steps=20, opt_obs=40, n_units=30, laps=2, eval_laps=1)
-    return cfg
+def tiny_config(**changes):
+    cfg = with_overrides(tracking.quick(tracking.SIM1), {
+        "babbling.learn_steps": 150, "babbling.warmup_steps": 20, "babbling.opt_obs": 40, "learner.n_units": 30,
+        "evaluation.laps": 2, "evaluation.eval_laps": 1, "evaluation.video_laps": 1})
+    return with_overrides(cfg, changes) if changes else cfg
 
 
 def test_quick_sim1_learns_to_track_the_ellipse():
@@ -25,48 +27,47 @@ def test_quick_sim1_learns_to_track_the_ellipse():
     # tracks within 0.15 of the semi-major axis (median of three seeds, none
     # worse than 0.3). A hand resting at the ellipse's centre would score about
     # 0.8 (the RMS distance of the ellipse from its centre over 0.10 m).
-    cfg = tracking.preset_config("sim1", quick=True)
-    runs = [tracking.run_once(cfg, "full", seed=s) for s in range(3)]
+    cfg = tracking.quick(tracking.SIM1)
+    runs = [tracking.run(cfg, seed=s)["metrics"] for s in range(3)]
     rel = sorted(r["rmse_relative"] for r in runs)
     assert rel[1] < 0.15, rel
     assert rel[-1] < 0.3, rel
 
 
 def test_camera_variant_sees_the_tag_every_frame_and_other_presets_refuse():
-    cfg = tiny_config()
-    r = tracking.run_once(cfg, "full", seed=0, camera=True)
+    r = tracking.run(tiny_config(**{"sensing.camera": True}), seed=0)["metrics"]
     assert r["missing_fraction"] == 0.0
     assert np.isfinite(r["rmse_m"])
-    with pytest.raises(ValueError, match="no camera view"):
-        tracking.run_once(tracking.preset_config("sim2", quick=True), "full", seed=0, camera=True)
+    with pytest.raises(ValueError, match="names no camera that sees the hand.*presets with one: sim1"):
+        tracking.run(with_overrides(tracking.quick(tracking.SIM2), {"sensing.camera": True}), seed=0)
 
 
 def test_same_seed_same_run_and_another_seed_differs():
-    a = tracking.run_once(tiny_config(), "full", seed=4)
-    b = tracking.run_once(tiny_config(), "full", seed=4)
-    c = tracking.run_once(tiny_config(), "full", seed=5)
+    a = tracking.run(tiny_config(), seed=4)
+    b = tracking.run(tiny_config(), seed=4)
+    c = tracking.run(tiny_config(), seed=5)
     np.testing.assert_array_equal(a["traces"]["hand_xy"], b["traces"]["hand_xy"])
-    assert a["rmse_m"] == b["rmse_m"]
+    assert a["metrics"]["rmse_m"] == b["metrics"]["rmse_m"]
     assert not np.array_equal(a["traces"]["hand_xy"], c["traces"]["hand_xy"])
-    assert np.isfinite(a["rmse_m"]) and a["n_local_gps"] >= 1
+    assert np.isfinite(a["metrics"]["rmse_m"]) and a["metrics"]["n_local_gps"] >= 1
 
 
 @pytest.mark.parametrize("variant", tracking.VARIANTS)
 def test_every_ablation_variant_runs(variant):
-    r = tracking.run_once(tiny_config(), variant, seed=1)
+    r = tracking.run(tiny_config(variant=variant), seed=1)["metrics"]
     assert np.isfinite(r["rmse_relative"])
 
 
 def test_missing_marker_is_skipped_and_nan_sensors_are_rejected():
     cfg = tiny_config()
-    plant = sim.Plant(cfg["model"], control_dt=cfg["control_dt"] / 2)
+    plant = sim.Plant(cfg.plant.model, control_dt=cfg.plant.control_dt / 2)
     traj = trajectories.ellipse((0, 0), 0.1, 0.06, 50)
     goals = trajectories.goal_set(traj, 1.4, 50, 0)
     g = control.GoalBabbling(plant.n_commands, 2, plant.command_min, plant.command_max, goals,
-                             tracking.babbling_config(cfg, "full", 0))
+                             tracking.babbling_config(cfg, 0))
     sensors = np.tile(plant.observe().actuator_lengths, (2, 1))
     pos = np.zeros(2)
-    for t in range(cfg["warmup_steps"] + cfg["opt_obs"] + 30):
+    for t in range(cfg.babbling.warmup_steps + cfg.babbling.opt_obs + 30):
         seen = pos if t % 3 else np.full(2, np.nan)  # every third frame the marker is not seen
         u = g.learn_step(sensors, seen)
         assert np.all(np.isfinite(u))
@@ -79,14 +80,16 @@ def test_missing_marker_is_skipped_and_nan_sensors_are_rejected():
 
 
 def test_run_writes_result_and_figures(tmp_path):
-    from myoctl import experiments
+    from myoctl import runner
 
-    out = experiments.run("tracking", out_dir=str(tmp_path), seed=0, quick=True, progress=False)
-    doc = json.loads((tmp_path / "result.json").read_text())
-    for key in ("rmse_m", "rmse_relative", "n_local_gps", "stage_time_s", "control_step_ms"):
-        assert key in doc["metrics"], key
-    assert doc["metrics"]["rmse_m"] == pytest.approx(out["metrics"]["rmse_m"])
+    doc = runner.run_to_folder(tracking.EXPERIMENT, tracking.quick(tracking.SIM1), 0, str(tmp_path / "r"),
+                               progress=False)
+    saved = json.loads((tmp_path / "r" / "result.json").read_text())
+    for key in ("rmse_m", "rmse_relative", "n_local_gps", "lap_rmse_m"):
+        assert key in saved["metrics"], key
+    for key in ("stage_s", "control_step_ms", "hyperparameter_fit_s"):
+        assert key in saved["timing_s"], key
+    assert saved["metrics"]["rmse_m"] == pytest.approx(doc["metrics"]["rmse_m"])
+    assert saved["preset"] == "" and saved["config"]["babbling"]["learn_steps"] == 3000
     for f in ("tracking_laps.png", "tracking_xy.png", "learning_curve.png"):
-        assert (tmp_path / f).stat().st_size > 1000
-    with pytest.raises(ValueError, match="does not take --camera-typo"):
-        experiments.run("tracking", out_dir=str(tmp_path), camera_typo=True)
+        assert (tmp_path / "r" / f).stat().st_size > 1000

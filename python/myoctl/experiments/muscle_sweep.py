@@ -10,16 +10,30 @@ from __future__ import annotations
 
 import os
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
 from .. import sim
-from ..results import figure_backend, write_result
+from ..config import Config, setting, with_overrides
+from ..results import figure_backend
+from .base import Experiment
 
 
-def run(out_dir: str, seed: int = 0, quick: bool = False, model: str = "arm2_muscle4") -> dict:
-    levels = [0.5, 1.0] if quick else [0.25, 0.5, 0.75, 1.0]
-    hold_s = 0.6 if quick else 1.5
+@dataclass(frozen=True)
+class MuscleSweepConfig(Config):
+    model: str = setting("arm2_muscle4", doc="bundled model name or MJCF path (needs a marker site)")
+    levels: tuple[float, ...] = setting((0.25, 0.5, 0.75, 1.0), unit="fraction of the command range",
+                                        range="(0, 1]", doc="activation levels tried per muscle")
+    hold_s: float = setting(1.5, unit="s", range="(0, 60]", doc="each level is held this long")
+
+
+def quick(cfg: MuscleSweepConfig) -> MuscleSweepConfig:
+    return with_overrides(cfg, {"levels": (0.5, 1.0), "hold_s": 0.6})
+
+
+def run(cfg: MuscleSweepConfig, seed: int = 0, hooks: dict | None = None) -> dict:
+    levels, hold_s, model = list(cfg.levels), cfg.hold_s, cfg.model
     plant = sim.Plant(model, seed=seed)
     steps_per_hold = max(1, int(round(hold_s / plant.control_dt)))
     if not plant.marker_names:
@@ -57,24 +71,6 @@ def run(out_dir: str, seed: int = 0, quick: bool = False, model: str = "arm2_mus
     if not np.all(np.isfinite(path)):
         raise RuntimeError("the simulation diverged (non-finite hand position)")
 
-    figure_backend()
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(5, 5))
-    ax.plot(path[:, 0], path[:, 1], lw=0.8, color="0.6", label="hand path")
-    for i, name in enumerate(plant.command_names):
-        ax.plot(steady[i, :, 0], steady[i, :, 1], "o-", label=name)
-    ax.plot(home[0], home[1], "k*", ms=12, label="relaxed")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_aspect("equal")
-    ax.set_title(f"{model}: steady hand positions per muscle")
-    ax.legend(fontsize=8)
-    os.makedirs(out_dir, exist_ok=True)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "hand_positions.png"), dpi=120)
-    plt.close(fig)
-
     sim_seconds = n_steps * plant.control_dt
     metrics = {
         "home_position_m": home,
@@ -82,10 +78,49 @@ def run(out_dir: str, seed: int = 0, quick: bool = False, model: str = "arm2_mus
         "max_displacement_m": float(displacement.max()),
         "workspace_extent_m": float(pairwise.max()),
         "control_steps": n_steps,
-        "real_time_factor": sim_seconds / wall,
     }
-    config = {"model": model, "levels": levels, "hold_s": hold_s, "control_dt": plant.control_dt,
-              "physics_dt": plant.physics_dt, "quick": quick}
-    path_json = write_result(out_dir, "muscle_sweep", config=config, seed=seed, metrics=metrics,
-                             timing={"run": wall}, figures=["hand_positions.png"])
-    return {"result": path_json, "metrics": metrics}
+    timing = {"run": wall, "real_time_factor": sim_seconds / wall}
+    traces = {"path": path, "steady": steady, "home": home, "command_names": list(plant.command_names)}
+    return {"metrics": metrics, "timing": timing, "traces": traces}
+
+
+def figures(cfg: MuscleSweepConfig, r: dict, out_dir: str) -> list[str]:
+    figure_backend()
+    import matplotlib.pyplot as plt
+
+    tr = r["traces"]
+    path, steady, home = tr["path"], tr["steady"], tr["home"]
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.plot(path[:, 0], path[:, 1], lw=0.8, color="0.6", label="hand path")
+    for i, name in enumerate(tr["command_names"]):
+        ax.plot(steady[i, :, 0], steady[i, :, 1], "o-", label=name)
+    ax.plot(home[0], home[1], "k*", ms=12, label="relaxed")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal")
+    ax.set_title(f"{cfg.model}: steady hand positions per muscle")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "hand_positions.png"), dpi=120)
+    plt.close(fig)
+    return ["hand_positions.png"]
+
+
+def summary(cfg: MuscleSweepConfig, r: dict) -> str:
+    m = r["metrics"]
+    return (f"{cfg.model}: largest hand displacement {1e3 * m['max_displacement_m']:.0f} mm, "
+            f"workspace extent {1e3 * m['workspace_extent_m']:.0f} mm")
+
+
+EXPERIMENT = Experiment(
+    name="muscle_sweep",
+    reproduces="plant check: each muscle of arm2_muscle4 in turn, hand displacement and workspace",
+    config_class=MuscleSweepConfig,
+    presets={"default": MuscleSweepConfig()},
+    default_preset="default",
+    run=run,
+    figures=figures,
+    quick=quick,
+    summary=summary,
+    headline_metric="max_displacement_m",
+)

@@ -4,88 +4,222 @@ the hand of a muscle arm follow a trajectory from the hand position and the
 muscle lengths alone.
 
 The learning itself is C++ (``myoctl.control.GoalBabbling``); this module
-sets up the presets, drives the plant, measures and draws.
+holds the typed config and its presets, drives the plant, measures and draws.
 
 Presets follow the parameter kinds of the paper's Table I (learn steps, step
 time, ESN units, spectral radius, GP sizes, n_pred, delay, min closeness);
 the values are ours, chosen for the simulated arms here.
 
-Tracking error: at step t the controller is given the trajectory point it
-should reach ``delay`` steps later (its commands show after that dead time)
-and the error is the distance between the hand and the trajectory point of
-step t, in the task plane (x, y). ``rmse_m`` is over the last ``eval_laps``
-laps; ``rmse_relative`` divides it by the trajectory's semi-major axis.
+Tracking error (our protocol; the paper's differs, see the claims): at step
+t the controller is given the trajectory point it should reach ``delay``
+steps later (its commands show after that dead time) and the error is the
+distance between the hand and the trajectory point of step t, in the task
+plane (x, y). ``rmse_m`` is over the last ``evaluation.eval_laps`` laps;
+``rmse_relative`` divides it by the trajectory's semi-major axis (our
+normaliser: the paper states none).
 """
 from __future__ import annotations
 
-import copy
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from multiprocessing import get_context
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .. import control, sim, trajectories
-from ..results import figure_backend, write_result
+from ..config import Config, ConfigError, setting, with_overrides
+from ..results import figure_backend
+from .base import Claim, Experiment, Flag
 
 VARIANTS = ("full", "no_esn", "no_gp", "random_babbling")
-
-PRESETS: dict[str, dict] = {
-    # Sim1: 2-DOF arm, 4 Hill muscles, ellipse.
-    "sim1": dict(
-        model="arm2_muscle4", control_dt=0.04, esn_substeps=2, learn_steps=12000, warmup_steps=100,
-        opt_obs=200, n_units=100, spectral_radius=0.9, input_scale=0.2, sparsity=0.1,
-        max_models=40, max_points=200, n_pred=3, delay=2, min_closeness=0.3, max_displacement=0.0,
-        noise_stddev=0.15, noise_hold=4, goal_timeout=20, goal_tolerance=0.01,
-        trajectory=dict(kind="ellipse", centre=(0.0, 0.0), semi_major=0.10, semi_minor=0.06, n_points=100),
-        goal_enlarge=1.4, n_goals=200, laps=12, eval_laps=10,
-        camera="floor_camera", hand_marker="marker_hand",
-    ),
-    # Sim2: 6-DOF arm, 12 Hill muscles, ellipse.
-    "sim2": dict(
-        model="arm6_muscle12", control_dt=0.06, esn_substeps=2, learn_steps=30000, warmup_steps=150,
-        opt_obs=300, n_units=150, spectral_radius=0.9, input_scale=0.2, sparsity=0.1,
-        max_models=60, max_points=400, n_pred=3, delay=3, min_closeness=0.3, max_displacement=0.0,
-        noise_stddev=0.1, noise_hold=4, goal_timeout=20, goal_tolerance=0.015,
-        trajectory=dict(kind="ellipse", centre=(0.0, 0.0), semi_major=0.15, semi_minor=0.09, n_points=100),
-        goal_enlarge=1.4, n_goals=300, laps=12, eval_laps=10,
-    ),
-    # Real: the 7-DOF arm with 17 PAMs, figure 8 in 2-D with 150 goal points.
-    # Commands are pressures in bar (0..6): the exploration noise is in bar too.
-    "real": dict(
-        model="arm7_pam17", control_dt=0.1, esn_substeps=2, learn_steps=15000, warmup_steps=150,
-        opt_obs=300, n_units=150, spectral_radius=0.9, input_scale=0.5, sparsity=0.1,
-        max_models=60, max_points=400, n_pred=3, delay=3, min_closeness=0.3, max_displacement=0.0,
-        noise_stddev=0.5, noise_hold=4, goal_timeout=20, goal_tolerance=0.015,
-        trajectory=dict(kind="figure_eight", centre=(0.0, 0.0), half_width=0.12, half_height=0.08, n_points=150),
-        trajectory_origin="workspace",
-        goal_enlarge=1.3, n_goals=300, laps=12, eval_laps=10,
-    ),
-}
-
-QUICK = dict(learn_steps=3000, laps=3, eval_laps=2)
+TRAJECTORY_KINDS = ("ellipse", "circle", "figure_eight")
 
 
-def preset_config(preset: str, quick: bool = False) -> dict:
-    if preset not in PRESETS:
-        raise ValueError(f"unknown preset {preset!r}; known: {', '.join(PRESETS)}")
-    cfg = copy.deepcopy(PRESETS[preset])
-    cfg["preset"] = preset
-    if quick:
-        cfg.update(QUICK)
-    return cfg
+# ---------------------------------------------------------------------------
+# Config
 
 
-def _trajectory(cfg: dict, home_xy: np.ndarray) -> np.ndarray:
-    t = dict(cfg["trajectory"])
-    kind = t.pop("kind")
-    centre = np.asarray(t.pop("centre"), float) + home_xy
-    if kind == "ellipse":
-        return trajectories.ellipse(centre, t["semi_major"], t["semi_minor"], t["n_points"])
-    if kind == "figure_eight":
-        return trajectories.figure_eight(centre, t["half_width"], t["half_height"], t["n_points"])
-    raise ValueError(f"unknown trajectory kind {kind!r}")
+@dataclass(frozen=True)
+class PlantConfig(Config):
+    """The arm: a bundled model or your own MJCF file (docs/user_models.md)."""
+
+    model: str = setting("arm2_muscle4", doc="bundled model name, or a path to an MJCF file following "
+                                             "docs/user_models.md")
+    control_dt: float = setting(0.04, unit="s", range="(0, 1]", doc="control period: one learner step")
+    esn_substeps: int = setting(2, unit="plant steps", range="[1, 20]",
+                                doc="plant steps per control step; the reservoir reads the sensors after each")
+    hand_marker: str = setting("marker_hand", doc="marker site whose position is the hand")
+
+
+@dataclass(frozen=True)
+class SensingConfig(Config):
+    """How the hand is observed."""
+
+    camera: bool = setting(False, doc="observe the hand through the camera and AprilTag tracking "
+                                      "instead of the exact marker site")
+    camera_name: str = setting("floor_camera", doc="model camera that sees the hand's tag ('' = none)")
+    image_width: int = setting(640, unit="px", range="[16, 4096]", doc="camera image width")
+    image_height: int = setting(480, unit="px", range="[16, 4096]", doc="camera image height")
+
+
+@dataclass(frozen=True)
+class LearnerConfig(Config):
+    """The inverse model: ESN reservoir + online local GPs (the paper's Table I kinds)."""
+
+    n_units: int = setting(100, unit="units", range="[1, 5000]", doc="reservoir size")
+    spectral_radius: float = setting(0.9, range="(0, 2]", doc="spectral radius of the reservoir weights")
+    input_scale: float = setting(0.2, range="[0, 100]", doc="scale of the reservoir's input weights")
+    sparsity: float = setting(0.1, range="(0, 1]", doc="fraction of non-zero reservoir weights")
+    max_models: int = setting(40, unit="models", range="[1, 10000]", doc="maximum number of local GPs")
+    max_points: int = setting(200, unit="points", range="[1, 100000]",
+                              doc="points per local GP (then Sherman-Morrison replacement)")
+    n_pred: int = setting(3, unit="models", range="[1, 1000]", doc="local GPs blended per prediction")
+    delay: int = setting(2, unit="control steps", range="[1, 100]",
+                         doc="steps between a command and the displacement it is paired with")
+    min_closeness: float = setting(0.3, range="[0, 1]", doc="a point closer than this to every model opens a new one")
+    max_displacement: float = setting(0.0, unit="m", range="[0, inf)",
+                                      doc="cap on the wanted displacement (0 = no cap)")
+
+
+@dataclass(frozen=True)
+class BabblingConfig(Config):
+    """Goal babbling: what the learner tries while it learns."""
+
+    learn_steps: int = setting(12000, unit="control steps", range="[0, 10000000]", doc="goal-babbling steps")
+    warmup_steps: int = setting(100, unit="control steps", range="[2, 1000000]",
+                                doc="random activation before anything is learned")
+    opt_obs: int = setting(200, unit="pairs", range="[2, 100000]", doc="pairs for the hyperparameter fit")
+    noise_stddev: float = setting(0.15, unit="command units", range="[0, inf)",
+                                  doc="exploration noise standard deviation")
+    noise_hold: int = setting(4, unit="control steps", range="[1, 10000]", doc="steps each noise draw is held")
+    goal_timeout: int = setting(20, unit="control steps", range="[1, 100000]", doc="steps before a new goal")
+    goal_tolerance: float = setting(0.01, unit="m", range="(0, inf)", doc="a goal closer than this is reached")
+    goal_enlarge: float = setting(1.4, range="(0, 100]",
+                                  doc="goals fill the trajectory's bounding ellipse enlarged by this factor")
+    n_goals: int = setting(200, unit="goals", range="[1, 1000000]", doc="size of the babbling goal set")
+
+
+@dataclass(frozen=True)
+class TrajectoryConfig(Config):
+    """The trajectory to track, in the task plane (x, y)."""
+
+    kind: str = setting("ellipse", choices=TRAJECTORY_KINDS, doc="shape")
+    centre: tuple[float, float] = setting((0.0, 0.0), unit="m", range="[-10, 10]",
+                                          doc="offset of the centre from the origin")
+    semi_major: float = setting(0.10, unit="m", range="(0, 10]",
+                                doc="ellipse semi-major axis (x); circle radius; figure eight half width")
+    semi_minor: float = setting(0.06, unit="m", range="(0, 10]",
+                                doc="ellipse semi-minor axis (y); figure eight half height; unused by circle")
+    n_points: int = setting(100, unit="points", range="[4, 1000000]", doc="points per lap, one per control step")
+    origin: str = setting("relaxed", choices=("relaxed", "workspace"),
+                          doc="origin: the relaxed hand, or the mean hand over 40 random commands")
+
+
+@dataclass(frozen=True)
+class EvaluationConfig(Config):
+    """How tracking is scored and filmed."""
+
+    laps: int = setting(12, unit="laps", range="[1, 100000]", doc="laps tracked")
+    eval_laps: int = setting(10, unit="laps", range="[1, 100000]", doc="last laps scored (<= laps)")
+    video_laps: int = setting(2, unit="laps", range="[1, 100000]", doc="last laps filmed by --video (<= laps)")
+    video_camera: str = setting("overview", doc="model camera filmed by --video")
+    video_width: int = setting(640, unit="px", range="[16, 4096]", doc="video width (even)")
+    video_height: int = setting(480, unit="px", range="[16, 4096]", doc="video height (even)")
+
+
+@dataclass(frozen=True)
+class TrackingConfig(Config):
+    """The tracking experiment: plant, sensing, learner, babbling, trajectory, evaluation."""
+
+    variant: str = setting("full", choices=VARIANTS,
+                           doc="full model or an ablation: no_esn, no_gp (ridge), random_babbling")
+    plant: PlantConfig = field(default_factory=PlantConfig)
+    sensing: SensingConfig = field(default_factory=SensingConfig)
+    learner: LearnerConfig = field(default_factory=LearnerConfig)
+    babbling: BabblingConfig = field(default_factory=BabblingConfig)
+    trajectory: TrajectoryConfig = field(default_factory=TrajectoryConfig)
+    evaluation: EvaluationConfig = field(default_factory=EvaluationConfig)
+
+    def __post_init__(self):
+        super().__post_init__()
+        ev = self.evaluation
+        if ev.eval_laps > ev.laps:
+            raise ConfigError(f"evaluation.eval_laps: must be <= evaluation.laps ({ev.laps}), got {ev.eval_laps}")
+        if ev.video_laps > ev.laps:
+            raise ConfigError(f"evaluation.video_laps: must be <= evaluation.laps ({ev.laps}), got {ev.video_laps}")
+        if ev.video_width % 2 or ev.video_height % 2:
+            raise ConfigError(f"evaluation.video_width/height: must be even (H.264), "
+                              f"got {ev.video_width}x{ev.video_height}")
+
+
+# Presets: sim1 is the base; the others change only what differs.
+SIM1 = TrackingConfig()  # arm2_muscle4: 2-DOF arm, 4 Hill muscles, ellipse
+SIM2 = with_overrides(SIM1, {  # arm6_muscle12: 6-DOF arm, 12 Hill muscles, ellipse
+    "plant.model": "arm6_muscle12", "plant.control_dt": 0.06, "sensing.camera_name": "",
+    "learner.n_units": 150, "learner.max_models": 60, "learner.max_points": 400, "learner.delay": 3,
+    "babbling.learn_steps": 30000, "babbling.warmup_steps": 150, "babbling.opt_obs": 300,
+    "babbling.noise_stddev": 0.1, "babbling.goal_tolerance": 0.015, "babbling.n_goals": 300,
+    "trajectory.semi_major": 0.15, "trajectory.semi_minor": 0.09,
+})
+# The 7-DOF arm with 17 PAMs, a figure 8 with 150 points. Commands are
+# pressures in bar (0..6): the exploration noise is in bar too. The PAM arm
+# hangs at the edge of its reach, so the trajectory is centred on the
+# workspace.
+REAL = with_overrides(SIM2, {
+    "plant.model": "arm7_pam17", "plant.control_dt": 0.1, "learner.input_scale": 0.5,
+    "babbling.learn_steps": 15000, "babbling.noise_stddev": 0.5, "babbling.goal_enlarge": 1.3,
+    "trajectory.kind": "figure_eight", "trajectory.semi_major": 0.12, "trajectory.semi_minor": 0.08,
+    "trajectory.n_points": 150, "trajectory.origin": "workspace",
+})
+PRESETS = {"sim1": SIM1, "sim2": SIM2, "real": REAL}
+
+
+def quick(cfg: TrackingConfig) -> TrackingConfig:
+    """A short run: 3,000 babbling steps, 3 laps (2 scored)."""
+    return with_overrides(cfg, {"babbling.learn_steps": 3000, "evaluation.laps": 3, "evaluation.eval_laps": 2,
+                                "evaluation.video_laps": 1})
+
+
+# ---------------------------------------------------------------------------
+# The run
+
+
+def _trajectory(t: TrajectoryConfig, origin_xy: np.ndarray) -> np.ndarray:
+    centre = np.asarray(t.centre, float) + origin_xy
+    if t.kind == "ellipse":
+        return trajectories.ellipse(centre, t.semi_major, t.semi_minor, t.n_points)
+    if t.kind == "circle":
+        return trajectories.ellipse(centre, t.semi_major, t.semi_major, t.n_points)
+    return trajectories.figure_eight(centre, t.semi_major, t.semi_minor, t.n_points)
+
+
+def load_plant(cfg: TrackingConfig, seed: int):
+    """The plant, checked against the conventions tracking needs (docs/user_models.md);
+    a broken convention raises ValueError saying which."""
+    p = cfg.plant
+    try:
+        plant = sim.Plant(p.model, control_dt=p.control_dt / p.esn_substeps, seed=seed)
+    except (ValueError, RuntimeError) as e:
+        raise ValueError(f"plant.model: cannot load {p.model!r}: {e}") from None
+    if plant.n_commands < 1:
+        raise ValueError(f"plant.model {p.model!r}: has no actuators (convention: each actuator is one command)")
+    if p.hand_marker not in plant.marker_names:
+        found = ", ".join(plant.marker_names) or "none"
+        raise ValueError(f"plant.model {p.model!r}: no marker site {p.hand_marker!r} (convention: the hand is a "
+                         f"site whose name starts with 'marker', named by plant.hand_marker; markers found: {found})")
+    if cfg.sensing.camera:
+        marker = plant.markers[plant.marker_names.index(p.hand_marker)]
+        if not cfg.sensing.camera_name:
+            raise ValueError(f"sensing.camera: this config names no camera that sees the hand "
+                             f"(sensing.camera_name is empty); presets with one: {', '.join(_camera_presets())}")
+        if marker.tag_id < 0:
+            raise ValueError(f"sensing.camera: marker {p.hand_marker!r} carries no AprilTag (convention: a custom "
+                             f"numeric 'tag:{p.hand_marker}' = 'ID SIZE_M' and a textured tag geom)")
+    return plant
+
+
+def _camera_presets() -> list[str]:
+    return [k for k, v in PRESETS.items() if v.sensing.camera_name]
 
 
 def _settle_relaxed(plant, steps: int = 25):
@@ -96,7 +230,7 @@ def _settle_relaxed(plant, steps: int = 25):
     return obs
 
 
-def _workspace_centre(plant, seed: int) -> np.ndarray:
+def _workspace_centre(plant, hand: int, seed: int) -> np.ndarray:
     """Mean hand position (task plane) over 40 random commands held 0.5 s each."""
     rng = np.random.default_rng(seed)
     hold = max(1, int(round(0.5 / plant.control_dt)))
@@ -105,45 +239,41 @@ def _workspace_centre(plant, seed: int) -> np.ndarray:
         u = rng.uniform(plant.command_min, plant.command_max)
         for _ in range(hold):
             obs = plant.step(u)
-        points.append(obs.marker_positions[0, :2].copy())
+        points.append(obs.marker_positions[hand, :2].copy())
     return np.mean(points, axis=0)
 
 
-def _semi_major(cfg: dict) -> float:
-    t = cfg["trajectory"]
-    return float(t["semi_major"] if t["kind"] == "ellipse" else t["half_width"])
-
-
-def babbling_config(cfg: dict, variant: str, seed: int) -> control.GoalBabblingConfig:
-    if variant not in VARIANTS:
-        raise ValueError(f"unknown variant {variant!r}; known: {', '.join(VARIANTS)}")
+def babbling_config(cfg: TrackingConfig, seed: int) -> control.GoalBabblingConfig:
+    """The C++ learner's config from the experiment's."""
     c = control.GoalBabblingConfig()
     lc = c.learner
-    lc.n_units = cfg["n_units"]
-    lc.spectral_radius = cfg["spectral_radius"]
-    lc.input_scale = cfg["input_scale"]
-    lc.sparsity = cfg["sparsity"]
-    lc.esn_substeps = cfg["esn_substeps"]
-    lc.max_models = cfg["max_models"]
-    lc.max_points = cfg["max_points"]
-    lc.n_pred = cfg["n_pred"]
-    lc.delay = cfg["delay"]
-    lc.min_closeness = cfg["min_closeness"]
-    lc.max_displacement = cfg["max_displacement"]
+    L, P = cfg.learner, cfg.plant
+    lc.n_units = L.n_units
+    lc.spectral_radius = L.spectral_radius
+    lc.input_scale = L.input_scale
+    lc.sparsity = L.sparsity
+    lc.esn_substeps = P.esn_substeps
+    lc.max_models = L.max_models
+    lc.max_points = L.max_points
+    lc.n_pred = L.n_pred
+    lc.delay = L.delay
+    lc.min_closeness = L.min_closeness
+    lc.max_displacement = L.max_displacement
     lc.seed = seed
-    lc.use_esn = variant != "no_esn"
-    lc.kernel = control.InverseKernel.LINEAR if variant == "no_gp" else control.InverseKernel.SE
+    lc.use_esn = cfg.variant != "no_esn"
+    lc.kernel = control.InverseKernel.LINEAR if cfg.variant == "no_gp" else control.InverseKernel.SE
     c.learner = lc
+    B = cfg.babbling
     n = c.noise
-    n.stddev = cfg["noise_stddev"]
-    n.hold_steps = cfg["noise_hold"]
+    n.stddev = B.noise_stddev
+    n.hold_steps = B.noise_hold
     c.noise = n
-    c.warmup_steps = cfg["warmup_steps"]
-    c.opt_obs = cfg["opt_obs"]
-    c.learn_steps = cfg["learn_steps"]
-    c.goal_timeout = cfg["goal_timeout"]
-    c.goal_tolerance = cfg["goal_tolerance"]
-    c.random_babbling = variant == "random_babbling"
+    c.warmup_steps = B.warmup_steps
+    c.opt_obs = B.opt_obs
+    c.learn_steps = B.learn_steps
+    c.goal_timeout = B.goal_timeout
+    c.goal_tolerance = B.goal_tolerance
+    c.random_babbling = cfg.variant == "random_babbling"
     c.seed = seed
     return c
 
@@ -156,52 +286,81 @@ class _HandSensor:
     learning pair across it).
     """
 
-    def __init__(self, plant, cfg: dict, camera: bool):
+    def __init__(self, plant, cfg: TrackingConfig):
+        self.index = plant.marker_names.index(cfg.plant.hand_marker)
         self.observer = None
-        if camera:
-            if not cfg.get("camera"):
-                with_camera = ", ".join(k for k, v in PRESETS.items() if v.get("camera"))
-                raise ValueError(f"preset {cfg['preset']!r} has no camera view of the hand; "
-                                 f"--camera works with: {with_camera}")
+        if cfg.sensing.camera:
             from .. import vision
 
-            self.marker = cfg["hand_marker"]
-            self.observer = vision.MarkerObserver(plant, camera=cfg["camera"], width=640, height=480,
-                                                  markers=[self.marker])
+            s = cfg.sensing
+            self.marker = cfg.plant.hand_marker
+            try:
+                self.observer = vision.MarkerObserver(plant, camera=s.camera_name, width=s.image_width,
+                                                      height=s.image_height, markers=[self.marker])
+            except ValueError as e:
+                raise ValueError(f"sensing.camera_name {s.camera_name!r}: {e}") from None
 
     def position(self, obs) -> np.ndarray:
         if self.observer is None:
-            return obs.marker_positions[0, :2].copy()
+            return obs.marker_positions[self.index, :2].copy()
         pose = self.observer.observe().poses.get(self.marker)
         if pose is None:
             return np.full(2, np.nan)  # not seen this frame
         return np.asarray(pose["position"])[:2].copy()
 
 
-def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = False,
-             progress: bool = False) -> dict:
-    """One learning run and its tracking evaluation; returns metrics and traces."""
-    substeps = cfg["esn_substeps"]
-    plant = sim.Plant(cfg["model"], control_dt=cfg["control_dt"] / substeps, seed=seed)
-    hand = _HandSensor(plant, cfg, camera)
+class _Filmer:
+    """Renders the plant after each control step of the filmed laps into the video."""
+
+    def __init__(self, plant, cfg: TrackingConfig, recorder):
+        from .. import vision
+
+        ev = cfg.evaluation
+        self.renderer = vision.OffscreenRenderer(plant, ev.video_width, ev.video_height)
+        if ev.video_camera not in self.renderer.camera_names:
+            raise ValueError(f"evaluation.video_camera: model has no camera {ev.video_camera!r}; "
+                             f"cameras: {', '.join(self.renderer.camera_names) or 'none'}")
+        self.camera = ev.video_camera
+        self.recorder = recorder
+        recorder.open(ev.video_width, ev.video_height, 1.0 / cfg.plant.control_dt)
+
+    def frame(self) -> None:
+        self.recorder.add(self.renderer.render(self.camera))
+
+
+def _progress_bar(total: int, desc: str, enabled: bool):
+    if not enabled:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    # disable=None: no bar when stderr is not a terminal (logs, CI)
+    return tqdm(total=total, desc=desc, unit="step", leave=False, mininterval=0.5, disable=None)
+
+
+def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
+    """One learning run and its tracking evaluation: metrics, timing and traces."""
+    hooks = hooks or {}
+    substeps = cfg.plant.esn_substeps
+    plant = load_plant(cfg, seed)
+    hand = _HandSensor(plant, cfg)
+    filmer = _Filmer(plant, cfg, hooks["video"]) if hooks.get("video") is not None else None
     n_sensors = plant.n_commands
     relaxed = plant.command_min.copy()
     # The trajectory's centre offset is measured from the relaxed hand (the
     # symmetric hanging arms) or, for an arm whose relaxed posture lies at the
     # edge of its reach (the PAM arm), from the centre of what it reaches.
-    origin = cfg.get("trajectory_origin", "relaxed")
-    if origin == "workspace":
-        traj = _trajectory(cfg, _workspace_centre(plant, seed))
+    if cfg.trajectory.origin == "workspace":
+        traj = _trajectory(cfg.trajectory, _workspace_centre(plant, hand.index, seed))
         plant.reset()
         obs = _settle_relaxed(plant)
-    elif origin == "relaxed":
-        obs = _settle_relaxed(plant)
-        traj = _trajectory(cfg, obs.marker_positions[0, :2].copy())
     else:
-        raise ValueError(f"unknown trajectory_origin {origin!r}; known: relaxed, workspace")
-    goals = trajectories.goal_set(traj, cfg["goal_enlarge"], cfg["n_goals"], seed)
+        obs = _settle_relaxed(plant)
+        traj = _trajectory(cfg.trajectory, obs.marker_positions[hand.index, :2].copy())
+    goals = trajectories.goal_set(traj, cfg.babbling.goal_enlarge, cfg.babbling.n_goals, seed)
     learner = control.GoalBabbling(n_sensors, 2, plant.command_min, plant.command_max, goals,
-                                   babbling_config(cfg, variant, seed))
+                                   babbling_config(cfg, seed))
 
     sensors = np.zeros((substeps, n_sensors))
     u = relaxed.copy()
@@ -213,17 +372,8 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
             sensors[k] = obs.actuator_lengths
         return hand.position(obs)
 
-    bar = None
-    if progress:
-        try:
-            from tqdm import tqdm
-
-            # disable=None: no bar when stderr is not a terminal (logs, CI)
-            bar = tqdm(total=learner.learning_steps_total, desc=f"{cfg['preset']}/{variant}/seed{seed}",
-                       unit="step", leave=False, mininterval=0.5, disable=None)
-        except ImportError:
-            bar = None
-
+    bar = _progress_bar(learner.learning_steps_total, f"{cfg.plant.model}/{cfg.variant}/seed{seed}",
+                        bool(hooks.get("progress")))
     stage_time = {}
     ctrl_time = []
     goal_dist, goal_start, last_goal = [], [], None
@@ -255,8 +405,9 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
         bar.close()
 
     n = len(traj)
-    delay = cfg["delay"]
-    laps = cfg["laps"]
+    delay = cfg.learner.delay
+    laps = cfg.evaluation.laps
+    film_from = (laps - cfg.evaluation.video_laps) * n
     hand_xy = np.zeros((laps * n, 2))
     target_xy = np.zeros((laps * n, 2))
     pos = advance(u)
@@ -267,35 +418,37 @@ def run_once(cfg: dict, variant: str = "full", seed: int = 0, camera: bool = Fal
         pos = advance(u)
         hand_xy[t] = pos
         target_xy[t] = traj[(t + 1) % n]
+        if filmer is not None and t >= film_from:
+            filmer.frame()
     stage_time["track"] = time.perf_counter() - t_stage
 
     err = np.linalg.norm(hand_xy - target_xy, axis=1)
     lap_rmse = np.sqrt(np.nanmean(err.reshape(laps, n) ** 2, axis=1))
-    eval_err = err[-cfg["eval_laps"] * n:]
+    eval_err = err[-cfg.evaluation.eval_laps * n:]
     rmse = float(np.sqrt(np.nanmean(eval_err ** 2)))
     ctrl_time = np.asarray(ctrl_time)
-    return {
-        "variant": variant,
-        "seed": seed,
+    metrics = {
         "rmse_m": rmse,
-        "rmse_relative": rmse / _semi_major(cfg),
+        "rmse_relative": rmse / cfg.trajectory.semi_major,
         "lap_rmse_m": lap_rmse,
         "missing_fraction": float(np.mean(~np.isfinite(err))),
         "n_local_gps": int(learner.n_models),
         "n_gp_points": int(learner.n_points),
         "n_learned": int(learner.n_learned),
         "fit_log_marginal_likelihood": learner.fit_log_marginal_likelihood,
-        "stage_time_s": stage_time,
+        "babbling_closest_approach_m": _closest_approach_summary(goal_dist, goal_start),
+    }
+    timing = {
+        "stage_s": stage_time,
         # Babbling and tracking steps (predict + learn); the one-off fit apart.
         "control_step_ms": {"mean": 1e3 * float(ctrl_time.mean()), "p99": 1e3 * float(np.percentile(ctrl_time, 99)),
                             "max": 1e3 * float(ctrl_time.max())},
         "hyperparameter_fit_s": fit_s,
-        "control_dt_s": cfg["control_dt"],
-        "babbling_closest_approach_m": _closest_approach_summary(goal_dist, goal_start),
-        "traces": {"hand_xy": hand_xy, "target_xy": target_xy, "trajectory": traj, "goal_dist": np.asarray(goal_dist),
-                   "goal_start": np.asarray(goal_start, bool),
-                   "points_per_lap": n},
+        "control_dt_s": cfg.plant.control_dt,
     }
+    traces = {"hand_xy": hand_xy, "target_xy": target_xy, "trajectory": traj, "goal_dist": np.asarray(goal_dist),
+              "goal_start": np.asarray(goal_start, bool), "points_per_lap": n}
+    return {"metrics": metrics, "timing": timing, "traces": traces}
 
 
 def _closest_approaches(goal_dist, goal_start) -> tuple[np.ndarray, np.ndarray]:
@@ -320,13 +473,18 @@ def _closest_approach_summary(goal_dist, goal_start) -> dict:
             "goals": int(len(closest))}
 
 
-def _figures(out_dir: str, cfg: dict, r: dict) -> list[str]:
+# ---------------------------------------------------------------------------
+# Figures and summary
+
+
+def figures(cfg: TrackingConfig, r: dict, out_dir: str) -> list[str]:
     figure_backend()
     import matplotlib.pyplot as plt
 
-    tr = r["traces"]
+    tr, m = r["traces"], r["metrics"]
     n = tr["points_per_lap"]
     hand, target, traj = tr["hand_xy"], tr["target_xy"], tr["trajectory"]
+    label = cfg.plant.model if cfg.variant == "full" else f"{cfg.plant.model} ({cfg.variant})"
     names = []
     # Fig. 3: the last ten tracked laps against the target.
     fig, ax = plt.subplots(figsize=(5.5, 5))
@@ -338,15 +496,15 @@ def _figures(out_dir: str, cfg: dict, r: dict) -> list[str]:
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title(f"{cfg['preset']}: {k} successive laps, RMSE {1e3 * r['rmse_m']:.1f} mm "
-                 f"({r['rmse_relative']:.3f} rel.)")
+    ax.set_title(f"{label}: {k} successive laps, RMSE {1e3 * m['rmse_m']:.1f} mm "
+                 f"({m['rmse_relative']:.3f} rel.)", fontsize=10)
     ax.legend(loc="upper right")
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "tracking_laps.png"), dpi=120)
     plt.close(fig)
     names.append("tracking_laps.png")
     # Fig. 5: x and y over time.
-    t = np.arange(len(hand)) * cfg["control_dt"]
+    t = np.arange(len(hand)) * cfg.plant.control_dt
     fig, axes = plt.subplots(2, 1, figsize=(8, 4.5), sharex=True)
     for i, (ax, lab) in enumerate(zip(axes, "xy")):
         ax.plot(t, target[:, i], "k--", lw=1.2, label="target")
@@ -370,7 +528,7 @@ def _figures(out_dir: str, cfg: dict, r: dict) -> list[str]:
     axes[0].set_xlabel("babbling step")
     axes[0].set_ylabel("closest approach to the goal (mm)")
     axes[0].set_title("goal babbling")
-    axes[1].plot(np.arange(1, len(r["lap_rmse_m"]) + 1), 1e3 * np.asarray(r["lap_rmse_m"]), "o-")
+    axes[1].plot(np.arange(1, len(m["lap_rmse_m"]) + 1), 1e3 * np.asarray(m["lap_rmse_m"]), "o-")
     axes[1].set_xlabel("tracking lap")
     axes[1].set_ylabel("RMSE (mm)")
     axes[1].set_title("tracking, learning online")
@@ -381,89 +539,50 @@ def _figures(out_dir: str, cfg: dict, r: dict) -> list[str]:
     return names
 
 
-def _summary(r: dict) -> dict:
-    return {k: v for k, v in r.items() if k != "traces"}
+def summary(cfg: TrackingConfig, r: dict) -> str:
+    m, t = r["metrics"], r["timing"]
+    return (f"{cfg.plant.model} ({cfg.variant}): relative tracking RMSE {m['rmse_relative']:.3f} "
+            f"({1e3 * m['rmse_m']:.1f} mm over {cfg.evaluation.eval_laps} laps), "
+            f"{t['control_step_ms']['mean']:.2f} ms per control step of {1e3 * cfg.plant.control_dt:.0f} ms")
 
 
-def _run_variant(args):
-    cfg, variant, seed = args
-    return _summary(run_once(cfg, variant, seed, camera=False, progress=False))
+# ---------------------------------------------------------------------------
+# The paper's claims (Hartmann et al.), set beside ours by the report
+
+_OUR_PROTOCOL = ("paper: RMSE 'of 0.15 / 0.3' with no unit or normaliser stated. Ours: RMSE in the task "
+                 "plane divided by the trajectory's semi-major axis (our choice of normaliser); the "
+                 "controller is given the point `delay` steps ahead; the last eval_laps of laps are scored "
+                 "while it keeps learning")
+
+CLAIMS = (
+    Claim("sim1_rmse", "2-DOF arm, 4 muscles (Sim1): tracking RMSE 0.15", "0.15 (unitless)", "rmse_relative",
+          "<=", 0.15, where={"plant.model": "arm2_muscle4", "variant": "full"}, protocol=_OUR_PROTOCOL,
+          unit="relative"),
+    Claim("sim2_rmse", "6-DOF arm, 12 muscles (Sim2): tracking RMSE 0.3", "0.3 (unitless)", "rmse_relative",
+          "<=", 0.3, where={"plant.model": "arm6_muscle12", "variant": "full"}, protocol=_OUR_PROTOCOL,
+          unit="relative"),
+) + tuple(
+    Claim(f"sim2_beats_{v}", f"the full model tracks better than the {v.replace('_', ' ')} ablation",
+          "better (no test stated)", "rmse_relative", "<", 0.01, where={"plant.model": "arm6_muscle12"},
+          kind="beats", cell={"variant": v},
+          protocol="ours: Welch's t-test over the sweep's seeds, p < 0.01; " + _OUR_PROTOCOL, unit="relative")
+    for v in VARIANTS[1:]
+)
 
 
-def ablation(cfg: dict, seeds: int, base_seed: int, workers: int, progress: bool = False) -> dict:
-    """Every variant over ``seeds`` seeds in parallel processes; Welch's t-test vs full."""
-    from scipy import stats
-
-    jobs = [(cfg, v, base_seed + s) for v in VARIANTS for s in range(seeds)]
-    results = []
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        futures = [pool.submit(_run_variant, j) for j in jobs]
-        for f in as_completed(futures):
-            r = f.result()
-            results.append(r)
-            if progress:
-                print(f"ablation {len(results)}/{len(jobs)}: {r['variant']} seed {r['seed']}: "
-                      f"relative RMSE {r['rmse_relative']:.3f}", flush=True)
-    results.sort(key=lambda r: (VARIANTS.index(r["variant"]), r["seed"]))
-    by_variant = {v: [r for r in results if r["variant"] == v] for v in VARIANTS}
-    table = {}
-    full = np.array([r["rmse_relative"] for r in by_variant["full"]])
-    for v, rs in by_variant.items():
-        vals = np.array([r["rmse_relative"] for r in rs])
-        entry = {"rmse_relative": vals, "mean": float(vals.mean()), "std": float(vals.std(ddof=1)) if len(vals) > 1 else 0.0}
-        if v != "full" and len(vals) > 1:
-            t, p = stats.ttest_ind(full, vals, equal_var=False)
-            entry["welch_t"] = float(t)
-            entry["welch_p"] = float(p)
-            entry["full_better"] = bool(full.mean() < vals.mean())
-        table[v] = entry
-    return table
-
-
-def _ablation_figure(out_dir: str, cfg: dict, table: dict) -> str:
-    figure_backend()
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6.5, 4))
-    means = [table[v]["mean"] for v in VARIANTS]
-    stds = [table[v]["std"] for v in VARIANTS]
-    ax.bar(VARIANTS, means, yerr=stds, capsize=5, color=["tab:green", "tab:blue", "tab:orange", "tab:red"])
-    for i, v in enumerate(VARIANTS):
-        if "welch_p" in table[v]:
-            ax.text(i, means[i] + stds[i], f"p={table[v]['welch_p']:.1e}", ha="center", va="bottom", fontsize=8)
-    ax.set_ylabel("relative tracking RMSE")
-    ax.set_title(f"{cfg['preset']}: ablations, {len(table['full']['rmse_relative'])} seeds (mean ± sd)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "ablation.png"), dpi=120)
-    plt.close(fig)
-    return "ablation.png"
-
-
-def run(out_dir: str, seed: int = 0, quick: bool = False, preset: str = "sim1", camera: bool = False,
-        ablate: bool = False, seeds: int = 10, workers: int = 2, progress: bool = True) -> dict:
-    cfg = preset_config(preset, quick)
-    os.makedirs(out_dir, exist_ok=True)
-    t0 = time.perf_counter()
-    r = run_once(cfg, "full", seed, camera=camera, progress=progress)
-    figures = _figures(out_dir, cfg, r)
-    metrics = _summary(r)
-    timing = {"main_run": time.perf_counter() - t0}
-    if ablate:
-        if seeds < 2:
-            raise ValueError(f"--seeds must be >= 2 for the ablation t-tests, got {seeds}")
-        t1 = time.perf_counter()
-        metrics["ablation"] = ablation(cfg, seeds, seed, workers, progress)
-        timing["ablation"] = time.perf_counter() - t1
-        figures.append(_ablation_figure(out_dir, cfg, metrics["ablation"]))
-    config = dict(cfg, camera=camera, ablate=ablate, seeds=seeds if ablate else None, quick=quick)
-    path = write_result(out_dir, "tracking", config=config, seed=seed, metrics=metrics, timing=timing,
-                        figures=figures)
-    summary = (f"preset {preset}: relative tracking RMSE {metrics['rmse_relative']:.3f} "
-               f"({1e3 * metrics['rmse_m']:.1f} mm over {cfg['eval_laps']} laps), "
-               f"{metrics['control_step_ms']['mean']:.2f} ms per control step of {1e3 * cfg['control_dt']:.0f} ms, "
-               f"{timing['main_run']:.1f} s wall")
-    if ablate:
-        summary += "; ablation " + ", ".join(
-            f"{v} {metrics['ablation'][v]['mean']:.3f} (p={metrics['ablation'][v]['welch_p']:.1e})"
-            for v in VARIANTS[1:])
-    return {"result": path, "metrics": metrics, "summary": summary}
+EXPERIMENT = Experiment(
+    name="tracking",
+    reproduces="Hartmann et al.: goal babbling + ESN + online local GPs, tracking RMSE 0.15 (2-DOF) / 0.3 (6-DOF)",
+    config_class=TrackingConfig,
+    presets=PRESETS,
+    default_preset="sim1",
+    run=run,
+    figures=figures,
+    quick=quick,
+    summary=summary,
+    headline_metric="rmse_relative",
+    claims=CLAIMS,
+    flags=(Flag("camera", "sensing.camera", "true",
+                "observe the hand through the camera and AprilTag tracking (sim1)"),),
+    video=True,
+)

@@ -196,7 +196,7 @@ TEST(Models, ArmHandTagFacesTheHeadCameraWhenReachingForward) {
   EXPECT_EQ(p.markers()[0].name, "marker_hand");
   EXPECT_EQ(p.markers()[0].tag_id, 10);
   EXPECT_DOUBLE_EQ(p.markers()[0].tag_size, 0.06);
-  ASSERT_EQ(p.camera_names(), std::vector<std::string>{"head_camera"});
+  ASSERT_EQ(p.camera_names(), (std::vector<std::string>{"overview", "head_camera"}));  // overview: videos
   Vector q = Vector::Zero(7);
   q[0] = 0.8;  // shoulder flexed forward
   q[3] = 0.8;  // elbow bent

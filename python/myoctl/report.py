@@ -114,7 +114,8 @@ def _groups(entry: dict) -> list[dict]:
     for cell in entry["doc"]["cells"]:
         docs = [r["doc"] for r in entry["runs"] if r["cell"] == cell]
         if docs:
-            out.append({"label": f"{os.path.basename(entry['dir'])}: {cell_label(cell)}", "config": docs[0]["config"],
+            label = os.path.basename(entry["dir"]) + (f": {cell_label(cell)}" if cell else "")
+            out.append({"label": label, "config": docs[0]["config"],
                         "preset": entry["doc"].get("preset", ""), "docs": docs, "cell": cell})
     return out
 
@@ -219,7 +220,7 @@ def _ours(row: dict) -> str:
             f"seeds {seeds[0]}–{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) else
             f"{len(seeds)} seeds")
     if row["kind"] == "beats":
-        return f"p = {row['p']:.2g} ({span}); {row['note']}"
+        return f"{row['note']} ({span})"
     if row["n"] == 1:
         return f"{row['mean']:.4g} ({span})"
     return f"{row['mean']:.4g} ± {row['sd']:.2g} ({span}, mean ± sd)"

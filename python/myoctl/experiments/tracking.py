@@ -565,7 +565,8 @@ CLAIMS = (
     Claim(f"sim2_beats_{v}", f"the full model tracks better than the {v.replace('_', ' ')} ablation",
           "better (no test stated)", "rmse_relative", "<", 0.01, where={"plant.model": "arm6_muscle12"},
           kind="beats", cell={"variant": v},
-          protocol="ours: Welch's t-test over the sweep's seeds, p < 0.01; " + _OUR_PROTOCOL, unit="relative")
+          protocol="ours: Welch's t-test over the sweep's seeds, p < 0.01 (the paper states no test); the error "
+                   "measure of the RMSE claims", unit="relative")
     for v in VARIANTS[1:]
 )
 

@@ -14,6 +14,7 @@ void bind_control(py::module_& m) {
   py::enum_<BabblingStage>(m, "BabblingStage")
       .value("WARMUP", BabblingStage::kWarmup)
       .value("COLLECT", BabblingStage::kCollect)
+      .value("FIT", BabblingStage::kFit, "the hyperparameter fit runs on a worker thread; random activation goes on")
       .value("BABBLE", BabblingStage::kBabble)
       .value("TRACK", BabblingStage::kTrack);
 
@@ -54,6 +55,8 @@ void bind_control(py::module_& m) {
       .def_readwrite("fit_evaluations", &GoalBabblingConfig::fit_evaluations)
       .def_readwrite("learn_collected", &GoalBabblingConfig::learn_collected)
       .def_readwrite("esn_min_lengthscale", &GoalBabblingConfig::esn_min_lengthscale)
+      .def_readwrite("fit_window_steps", &GoalBabblingConfig::fit_window_steps,
+                     "control steps the background hyperparameter fit is given, >= 0 (0: blocking fit)")
       .def_readwrite("learn_steps", &GoalBabblingConfig::learn_steps)
       .def_readwrite("goal_timeout", &GoalBabblingConfig::goal_timeout)
       .def_readwrite("goal_tolerance", &GoalBabblingConfig::goal_tolerance)
@@ -82,6 +85,10 @@ void bind_control(py::module_& m) {
       .def_property_readonly("goal", &GoalBabbling::goal)
       .def_property_readonly("fit_log_marginal_likelihood", &GoalBabbling::fit_log_marginal_likelihood)
       .def_property_readonly("n_learned", &GoalBabbling::n_learned)
+      .def_property_readonly("fit_seconds", &GoalBabbling::fit_seconds,
+                             "wall time of the hyperparameter fit on its thread, s (NaN before)")
+      .def_property_readonly("fit_wait_seconds", &GoalBabbling::fit_wait_seconds,
+                             "time the swap step waited for an unfinished fit, s (NaN before the swap)")
       .def_property_readonly("n_models", [](const GoalBabbling& g) {
         return g.learner().gp_configured() ? g.learner().gps().n_models() : Index{0};
       }, "local GPs opened so far")

@@ -13,8 +13,8 @@ from myoctl import experiments, runner
 from myoctl.experiments import tracking
 
 # A run of about a second: small enough for many tests, big enough to learn something.
-TINY = ["babbling.learn_steps=150", "babbling.warmup_steps=20", "babbling.opt_obs=40", "learner.n_units=30",
-        "evaluation.laps=2", "evaluation.eval_laps=1", "evaluation.video_laps=1"]
+TINY = ["babbling.learn_steps=150", "babbling.warmup_steps=20", "babbling.opt_obs=40", "babbling.fit_window_steps=5",
+        "learner.n_units=30", "evaluation.laps=2", "evaluation.eval_laps=1", "evaluation.video_laps=1"]
 
 
 def myoctl(*args, check=True, **kw):

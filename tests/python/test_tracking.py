@@ -17,7 +17,8 @@ from myoctl.experiments import tracking
 
 def tiny_config(**changes):
     cfg = with_overrides(tracking.quick(tracking.SIM1), {
-        "babbling.learn_steps": 150, "babbling.warmup_steps": 20, "babbling.opt_obs": 40, "learner.n_units": 30,
+        "babbling.learn_steps": 150, "babbling.warmup_steps": 20, "babbling.opt_obs": 40,
+        "babbling.fit_window_steps": 5, "learner.n_units": 30,
         "evaluation.laps": 2, "evaluation.eval_laps": 1, "evaluation.video_laps": 1})
     return with_overrides(cfg, changes) if changes else cfg
 
@@ -67,7 +68,7 @@ def test_missing_marker_is_skipped_and_nan_sensors_are_rejected():
                              tracking.babbling_config(cfg, 0))
     sensors = np.tile(plant.observe().actuator_lengths, (2, 1))
     pos = np.zeros(2)
-    for t in range(cfg.babbling.warmup_steps + cfg.babbling.opt_obs + 30):
+    for t in range(cfg.babbling.warmup_steps + cfg.babbling.opt_obs + cfg.babbling.fit_window_steps + 30):
         seen = pos if t % 3 else np.full(2, np.nan)  # every third frame the marker is not seen
         u = g.learn_step(sensors, seen)
         assert np.all(np.isfinite(u))
@@ -87,8 +88,16 @@ def test_run_writes_result_and_figures(tmp_path):
     saved = json.loads((tmp_path / "r" / "result.json").read_text())
     for key in ("rmse_m", "rmse_relative", "n_local_gps", "lap_rmse_m"):
         assert key in saved["metrics"], key
-    for key in ("stage_s", "control_step_ms", "hyperparameter_fit_s"):
-        assert key in saved["timing_s"], key
+    timing = saved["timing_s"]
+    for key in ("stage_s", "control_step_ms", "hyperparameter_fit_s", "fit_wait_s"):
+        assert key in timing, key
+    for key in ("mean", "p99", "p99_9", "max", "max_stage", "max_by_stage"):
+        assert key in timing["control_step_ms"], key
+    # The fit ran in the background through its window, which the loop paced
+    # at the control period; the fit step itself is in the step budget.
+    assert timing["stage_s"]["fit"] >= 0.9 * 25 * 0.04
+    assert timing["hyperparameter_fit_s"] > 0 and timing["fit_wait_s"] >= 0
+    assert "fit" in timing["control_step_ms"]["max_by_stage"]
     assert saved["metrics"]["rmse_m"] == pytest.approx(doc["metrics"]["rmse_m"])
     assert saved["preset"] == "" and saved["config"]["babbling"]["learn_steps"] == 3000
     for f in ("tracking_laps.png", "tracking_xy.png", "learning_curve.png"):

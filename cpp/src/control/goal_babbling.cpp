@@ -1,6 +1,7 @@
 #include "myoctl/control/goal_babbling.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <vector>
 #include <limits>
@@ -15,6 +16,7 @@ std::string to_string(BabblingStage s) {
   switch (s) {
     case BabblingStage::kWarmup: return "warmup";
     case BabblingStage::kCollect: return "collect";
+    case BabblingStage::kFit: return "fit";
     case BabblingStage::kBabble: return "babble";
     case BabblingStage::kTrack: return "track";
   }
@@ -30,6 +32,7 @@ void validate(const GoalBabblingConfig& c) {
   check_at_least("fit_restarts", c.fit_restarts, 0);
   check_at_least("fit_evaluations", c.fit_evaluations, 1);
   check_positive("esn_min_lengthscale", c.esn_min_lengthscale);
+  check_at_least("fit_window_steps", c.fit_window_steps, 0);
   check_at_least("learn_steps", c.learn_steps, 0);
   check_at_least("goal_timeout", c.goal_timeout, 1);
   check_positive("goal_tolerance", c.goal_tolerance);
@@ -44,7 +47,9 @@ GoalBabbling::GoalBabbling(Index n_sensors, Index n_task, const VectorRef& comma
       noise_(command_min.size(), config.noise, config.seed ^ 0x9e3779b97f4a7c15ULL),
       rng_(config.seed),
       goals_(goals),
-      fit_lml_(std::numeric_limits<double>::quiet_NaN()) {
+      fit_lml_(std::numeric_limits<double>::quiet_NaN()),
+      fit_seconds_(std::numeric_limits<double>::quiet_NaN()),
+      fit_wait_seconds_(std::numeric_limits<double>::quiet_NaN()) {
   validate(config_);
   check_shape("goals", goals, -1, n_task);
   check_at_least("goals rows", goals.rows(), 1);
@@ -64,9 +69,10 @@ GoalBabbling::GoalBabbling(Index n_sensors, Index n_task, const VectorRef& comma
 }
 
 int GoalBabbling::learning_steps_total() const {
-  // The collect stage lasts until opt_obs pairs are gathered: at least opt_obs
-  // steps (more if markers go missing).
-  return config_.warmup_steps + config_.opt_obs + config_.learner.delay + config_.learn_steps;
+  // The collect stage lasts until opt_obs pairs are gathered: opt_obs steps
+  // (the warm-up already filled the history a pair spans), more if markers
+  // go missing.
+  return config_.warmup_steps + config_.opt_obs + config_.fit_window_steps + config_.learn_steps;
 }
 
 const Vector& GoalBabbling::random_command() {
@@ -86,7 +92,7 @@ void GoalBabbling::draw_goal() {
   noise_.reset();
 }
 
-void GoalBabbling::fit_and_configure() {
+GoalBabbling::FitJob GoalBabbling::prepare_fit() {
   // Displacement scale: the 90th percentile of the collected displacements.
   const Index nt = learner_.n_task();
   std::vector<double> norms(static_cast<std::size_t>(n_opt_));
@@ -94,16 +100,21 @@ void GoalBabbling::fit_and_configure() {
   std::sort(norms.begin(), norms.end());
   const double p90 = std::max(1e-6, norms[static_cast<std::size_t>(0.9 * static_cast<double>(n_opt_ - 1))]);
   if (config_.learner.max_displacement == 0.0) learner_.set_max_displacement(p90);
-  const Vector offset = opt_U_.topRows(n_opt_).colwise().mean().transpose();
-  Matrix centred = opt_U_.topRows(n_opt_).rowwise() - offset.transpose();
-  const auto initial = learner_.initial_kernel(p90);
-  gp::HyperparameterFitSettings fs;
+  FitJob job;
+  job.offset = opt_U_.topRows(n_opt_).colwise().mean().transpose();
+  job.X = opt_X_.topRows(n_opt_);
+  job.U = opt_U_.topRows(n_opt_).rowwise() - job.offset.transpose();
+  job.initial = learner_.initial_kernel(p90);
+  job.learner = learner_.config();
+  job.n_inputs = learner_.n_gp_inputs();
+  job.n_outputs = learner_.n_commands();
+  gp::HyperparameterFitSettings& fs = job.settings;
   fs.restarts = config_.fit_restarts;
   fs.seed = config_.seed;
   fs.max_evaluations = config_.fit_evaluations;
   fs.ftol_rel = 1e-6;
   // Keep the noise away from 0 so the online updates stay well conditioned.
-  const Index P = initial->n_params();
+  const Index P = job.initial->n_params();
   fs.lower = Vector::Constant(P, 1e-4);
   fs.upper = Vector::Constant(P, 1e4);
   fs.lower[P - 1] = 1e-6;
@@ -114,9 +125,28 @@ void GoalBabbling::fit_and_configure() {
   if (config_.learner.kernel == InverseKernel::kSE && learner_.config().use_esn) {
     fs.lower.segment(1, learner_.n_gp_inputs() - nt).setConstant(config_.esn_min_lengthscale);
   }
-  gp::HyperparameterFit fit = gp::fit_hyperparameters(opt_X_.topRows(n_opt_), centred, *initial, fs);
-  fit_lml_ = fit.log_marginal_likelihood;
-  learner_.configure_gp(*fit.kernel, offset);
+  return job;
+}
+
+GoalBabbling::FitDone GoalBabbling::run_fit(FitJob job) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FitDone done;
+  done.fit = gp::fit_hyperparameters(job.X, job.U, *job.initial, job.settings);
+  done.gps = TrackingLearner::make_gp_set(job.learner, job.n_inputs, job.n_outputs, *done.fit.kernel);
+  done.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return done;
+}
+
+void GoalBabbling::configure(FitDone done, const Vector& offset) {
+  fit_lml_ = done.fit.log_marginal_likelihood;
+  fit_seconds_ = done.seconds;
+  learner_.install_gp_set(std::move(done.gps), offset);
+  if (config_.learn_collected) {
+    for (Index i = 0; i < n_opt_; ++i) learner_.learn_pair(opt_X_.row(i).transpose(), opt_U_.row(i).transpose());
+    n_learned_ += n_opt_;
+  }
+  stage_ = config_.learn_steps > 0 ? BabblingStage::kBabble : BabblingStage::kTrack;
+  draw_goal();
 }
 
 const Vector& GoalBabbling::learn_step(const MatrixRef& sensors, const VectorRef& position) {
@@ -154,13 +184,27 @@ const Vector& GoalBabbling::learn_step(const MatrixRef& sensors, const VectorRef
         ++n_opt_;
       }
       if (n_opt_ == config_.opt_obs) {
-        fit_and_configure();
-        if (config_.learn_collected) {
-          for (Index i = 0; i < n_opt_; ++i) learner_.learn_pair(opt_X_.row(i).transpose(), opt_U_.row(i).transpose());
-          n_learned_ += n_opt_;
+        FitJob job = prepare_fit();
+        fit_offset_ = job.offset;
+        if (config_.fit_window_steps == 0) {
+          fit_wait_seconds_ = 0.0;
+          configure(run_fit(std::move(job)), fit_offset_);
+        } else {
+          fit_future_ = std::async(std::launch::async, &GoalBabbling::run_fit, std::move(job));
+          fit_step_ = 0;
+          stage_ = BabblingStage::kFit;
         }
-        stage_ = config_.learn_steps > 0 ? BabblingStage::kBabble : BabblingStage::kTrack;
-        draw_goal();
+      }
+      return learner_.record_command(random_command());
+    }
+    case BabblingStage::kFit: {
+      // Random activation goes on while the fit runs; the swap is at a fixed
+      // step, so the schedule never depends on the machine's speed.
+      if (++fit_step_ >= config_.fit_window_steps) {
+        const auto t0 = std::chrono::steady_clock::now();
+        FitDone done = fit_future_.get();  // rethrows an exception of the fit
+        fit_wait_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        configure(std::move(done), fit_offset_);
       }
       return learner_.record_command(random_command());
     }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "myoctl/core/errors.h"
 #include "myoctl/gp/linear_kernel.h"
@@ -173,18 +175,33 @@ std::unique_ptr<gp::Kernel> TrackingLearner::initial_kernel(double displacement_
   return std::make_unique<gp::SEKernel>(ls, 0.25 * range * range, 0.01 * range * range);
 }
 
-void TrackingLearner::configure_gp(const gp::Kernel& kernel, const VectorRef& command_offset) {
+std::unique_ptr<gp::LocalGPSet> TrackingLearner::make_gp_set(const TrackingLearnerConfig& config, Index n_inputs,
+                                                             Index n_outputs, const gp::Kernel& kernel) {
+  gp::LocalGPSetSettings s;
+  s.max_models = config.max_models;
+  s.max_points_per_model = config.max_points;
+  s.min_closeness = config.min_closeness;
+  s.n_pred = config.n_pred;
+  s.n_outputs = n_outputs;
+  s.n_inputs = n_inputs;
+  return std::make_unique<gp::LocalGPSet>(kernel, s);
+}
+
+void TrackingLearner::install_gp_set(std::unique_ptr<gp::LocalGPSet> gps, const VectorRef& command_offset) {
+  if (!gps) throw_argument_error("gps", "must not be null");
+  if (gps->n_inputs() != n_gp_inputs() || gps->n_outputs() != n_commands()) {
+    throw_argument_error("gps", "wrong dimensions: expected " + std::to_string(n_gp_inputs()) + " inputs and " +
+                                    std::to_string(n_commands()) + " outputs, got " +
+                                    std::to_string(gps->n_inputs()) + " and " + std::to_string(gps->n_outputs()));
+  }
   check_size("command_offset", command_offset.size(), n_commands());
   check_finite("command_offset", command_offset);
   offset_ = command_offset;
-  gp::LocalGPSetSettings s;
-  s.max_models = config_.max_models;
-  s.max_points_per_model = config_.max_points;
-  s.min_closeness = config_.min_closeness;
-  s.n_pred = config_.n_pred;
-  s.n_outputs = n_commands();
-  s.n_inputs = n_gp_inputs();
-  gps_ = std::make_unique<gp::LocalGPSet>(kernel, s);
+  gps_ = std::move(gps);
+}
+
+void TrackingLearner::configure_gp(const gp::Kernel& kernel, const VectorRef& command_offset) {
+  install_gp_set(make_gp_set(config_, n_gp_inputs(), n_commands(), kernel), command_offset);
 }
 
 const gp::LocalGPSet& TrackingLearner::gps() const {

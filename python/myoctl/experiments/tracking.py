@@ -89,6 +89,11 @@ class BabblingConfig(Config):
     warmup_steps: int = setting(100, unit="control steps", range="[2, 1000000]",
                                 doc="random activation before anything is learned")
     opt_obs: int = setting(200, unit="pairs", range="[2, 100000]", doc="pairs for the hyperparameter fit")
+    fit_window_steps: int = setting(100, unit="control steps", range="[0, 100000]",
+                                    doc="steps the hyperparameter fit runs in the background while random "
+                                        "activation goes on (0: the fit blocks one step)")
+    pace_fit_window: bool = setting(True, doc="run the fit window at real time (one control period per step), "
+                                              "so the background fit gets the wall time it has on a robot")
     noise_stddev: float = setting(0.15, unit="command units", range="[0, inf)",
                                   doc="exploration noise standard deviation")
     noise_hold: int = setting(4, unit="control steps", range="[1, 10000]", doc="steps each noise draw is held")
@@ -175,9 +180,9 @@ PRESETS = {"sim1": SIM1, "sim2": SIM2, "real": REAL}
 
 
 def quick(cfg: TrackingConfig) -> TrackingConfig:
-    """A short run: 3,000 babbling steps, 3 laps (2 scored)."""
-    return with_overrides(cfg, {"babbling.learn_steps": 3000, "evaluation.laps": 3, "evaluation.eval_laps": 2,
-                                "evaluation.video_laps": 1})
+    """A short run: 3,000 babbling steps, a 25-step fit window, 3 laps (2 scored)."""
+    return with_overrides(cfg, {"babbling.learn_steps": 3000, "babbling.fit_window_steps": 25, "evaluation.laps": 3,
+                                "evaluation.eval_laps": 2, "evaluation.video_laps": 1})
 
 
 # ---------------------------------------------------------------------------
@@ -270,6 +275,7 @@ def babbling_config(cfg: TrackingConfig, seed: int) -> control.GoalBabblingConfi
     c.noise = n
     c.warmup_steps = B.warmup_steps
     c.opt_obs = B.opt_obs
+    c.fit_window_steps = B.fit_window_steps
     c.learn_steps = B.learn_steps
     c.goal_timeout = B.goal_timeout
     c.goal_tolerance = B.goal_tolerance
@@ -375,21 +381,27 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
     bar = _progress_bar(learner.learning_steps_total, f"{cfg.plant.model}/{cfg.variant}/seed{seed}",
                         bool(hooks.get("progress")))
     stage_time = {}
-    ctrl_time = []
+    ctrl_time = []  # every step from the one that starts the fit on: the control loop's budget
+    ctrl_stage = []  # the stage each of them ran in
     goal_dist, goal_start, last_goal = [], [], None
     t_stage = time.perf_counter()
     stage = learner.stage
-    fit_s = float("nan")
-    while learner.stage != control.BabblingStage.TRACK:
-        pos = advance(u)
+    S = control.BabblingStage
+    pace = cfg.babbling.pace_fit_window
+    while learner.stage != S.TRACK:
         before = learner.stage
+        if before == S.FIT and pace:  # hold the control period while the fit runs
+            time.sleep(max(0.0, next_tick - time.perf_counter()))
+            next_tick += cfg.plant.control_dt
+        pos = advance(u)
         t0 = time.perf_counter()
         u = learner.learn_step(sensors, pos)
         dt = time.perf_counter() - t0
-        if before == control.BabblingStage.COLLECT and learner.stage != before:
-            fit_s = dt  # this step fitted the hyperparameters: reported apart
-        elif before == control.BabblingStage.BABBLE:
+        if before != S.WARMUP and (before != S.COLLECT or learner.stage != S.COLLECT):
             ctrl_time.append(dt)
+            ctrl_stage.append(before.name.lower())
+        if learner.stage == S.FIT and before == S.COLLECT:
+            next_tick = time.perf_counter() + cfg.plant.control_dt
         if learner.stage == control.BabblingStage.BABBLE:
             goal = learner.goal
             goal_start.append(last_goal is None or not np.array_equal(goal, last_goal))
@@ -415,6 +427,7 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
         t0 = time.perf_counter()
         u = learner.track_step(sensors, pos, traj[(t + delay) % n])
         ctrl_time.append(time.perf_counter() - t0)
+        ctrl_stage.append("track")
         pos = advance(u)
         hand_xy[t] = pos
         target_xy[t] = traj[(t + 1) % n]
@@ -440,10 +453,18 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
     }
     timing = {
         "stage_s": stage_time,
-        # Babbling and tracking steps (predict + learn); the one-off fit apart.
-        "control_step_ms": {"mean": 1e3 * float(ctrl_time.mean()), "p99": 1e3 * float(np.percentile(ctrl_time, 99)),
-                            "max": 1e3 * float(ctrl_time.max())},
-        "hyperparameter_fit_s": fit_s,
+        # Every learner step from the one that starts the fit (through the
+        # swap step, babbling and tracking): what the control loop must fit
+        # into its period.
+        "control_step_ms": {"mean": 1e3 * float(ctrl_time.mean()),
+                            "p99": 1e3 * float(np.percentile(ctrl_time, 99)),
+                            "p99_9": 1e3 * float(np.percentile(ctrl_time, 99.9)),
+                            "max": 1e3 * float(ctrl_time.max()), "steps": int(len(ctrl_time)),
+                            "max_stage": ctrl_stage[int(np.argmax(ctrl_time))],
+                            "max_by_stage": {k: 1e3 * float(max(t for t, g in zip(ctrl_time, ctrl_stage) if g == k))
+                                             for k in dict.fromkeys(ctrl_stage)}},
+        "hyperparameter_fit_s": learner.fit_seconds,
+        "fit_wait_s": learner.fit_wait_seconds,
         "control_dt_s": cfg.plant.control_dt,
     }
     traces = {"hand_xy": hand_xy, "target_xy": target_xy, "trajectory": traj, "goal_dist": np.asarray(goal_dist),
@@ -543,7 +564,8 @@ def summary(cfg: TrackingConfig, r: dict) -> str:
     m, t = r["metrics"], r["timing"]
     return (f"{cfg.plant.model} ({cfg.variant}): relative tracking RMSE {m['rmse_relative']:.3f} "
             f"({1e3 * m['rmse_m']:.1f} mm over {cfg.evaluation.eval_laps} laps), "
-            f"{t['control_step_ms']['mean']:.2f} ms per control step of {1e3 * cfg.plant.control_dt:.0f} ms")
+            f"{t['control_step_ms']['mean']:.2f} ms per control step (max {t['control_step_ms']['max']:.1f}) "
+            f"of {1e3 * cfg.plant.control_dt:.0f} ms")
 
 
 # ---------------------------------------------------------------------------

@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
+#include <vector>
 
 #include "myoctl/control/goal_babbling.h"
 #include "myoctl/control/tracking_learner.h"
@@ -119,4 +123,90 @@ TEST(GoalBabbling, SameSeedSameCommandsAndStagesInOrder) {
 }
 
 }  // namespace
+
+namespace {
+
+GoalBabblingConfig fit_config(int window) {
+  GoalBabblingConfig c;
+  c.learner = small_config(1);
+  c.warmup_steps = 10;
+  c.opt_obs = 20;
+  c.fit_evaluations = 20;
+  c.learn_steps = 30;
+  c.fit_window_steps = window;
+  return c;
+}
+
+// Drives a GoalBabbling on the toy plant until tracking; returns the commands
+// and the stage of every step. `slow_fit_steps`: sleep this long in each
+// step of the fit window, as a real-time loop would.
+struct Trace {
+  std::vector<Vector> commands;
+  std::vector<BabblingStage> stages;
+};
+Trace drive(GoalBabbling& g, std::chrono::milliseconds sleep_in_fit = std::chrono::milliseconds(0)) {
+  Trace t;
+  Vector pos = Vector::Zero(2);
+  while (g.stage() != BabblingStage::kTrack) {
+    if (g.stage() == BabblingStage::kFit) std::this_thread::sleep_for(sleep_in_fit);
+    const Vector u = g.learn_step(Matrix::Constant(2, 3, pos[0]), pos);
+    pos[0] += 0.01 * (u[0] - u[1]);
+    pos[1] += 0.01 * (u[2] - 0.5);
+    t.commands.push_back(u);
+    t.stages.push_back(g.stage());
+    if (t.commands.size() > 2000) break;
+  }
+  return t;
+}
+
+Matrix toy_goals() {
+  Matrix goals(3, 2);
+  goals << 0.1, 0, 0, 0.1, -0.1, 0;
+  return goals;
+}
+
+}  // namespace
+
+TEST(GoalBabbling, FitRunsInTheBackgroundForExactlyTheWindowThenSwaps) {
+  const int window = 7;
+  GoalBabbling g(3, 2, Vector::Zero(3), Vector::Ones(3), toy_goals(), fit_config(window));
+  const Trace t = drive(g);
+  const auto n_fit = std::count(t.stages.begin(), t.stages.end(), BabblingStage::kFit);
+  // The step that completes the collection starts the fit (and ends in kFit);
+  // the window's last step swaps the kernel in and ends in kBabble.
+  EXPECT_EQ(n_fit, window);
+  const auto first = std::find(t.stages.begin(), t.stages.end(), BabblingStage::kFit) - t.stages.begin();
+  EXPECT_EQ(t.stages[first + window], BabblingStage::kBabble);
+  EXPECT_EQ(g.learning_steps_total(), static_cast<int>(t.stages.size()));
+  EXPECT_GT(g.fit_seconds(), 0.0);
+  EXPECT_GE(g.fit_wait_seconds(), 0.0);
+  EXPECT_TRUE(std::isfinite(g.fit_log_marginal_likelihood()));
+  EXPECT_GT(g.n_learned(), 0);
+}
+
+TEST(GoalBabbling, ScheduleDoesNotDependOnHowLongTheFitTakesInWallTime) {
+  // A loop that runs at real time and one that runs flat out swap at the
+  // same step, so they command the same.
+  GoalBabbling fast(3, 2, Vector::Zero(3), Vector::Ones(3), toy_goals(), fit_config(5));
+  GoalBabbling paced(3, 2, Vector::Zero(3), Vector::Ones(3), toy_goals(), fit_config(5));
+  const Trace a = drive(fast);
+  const Trace b = drive(paced, std::chrono::milliseconds(20));
+  ASSERT_EQ(a.commands.size(), b.commands.size());
+  for (std::size_t i = 0; i < a.commands.size(); ++i) ASSERT_EQ(a.commands[i], b.commands[i]) << "step " << i;
+  EXPECT_EQ(fast.fit_log_marginal_likelihood(), paced.fit_log_marginal_likelihood());
+}
+
+TEST(GoalBabbling, BackgroundFitFindsTheSameKernelAsTheBlockingFit) {
+  GoalBabbling blocking(3, 2, Vector::Zero(3), Vector::Ones(3), toy_goals(), fit_config(0));
+  GoalBabbling background(3, 2, Vector::Zero(3), Vector::Ones(3), toy_goals(), fit_config(4));
+  const Trace a = drive(blocking);
+  drive(background);
+  EXPECT_EQ(std::count(a.stages.begin(), a.stages.end(), BabblingStage::kFit), 0);
+  EXPECT_EQ(blocking.fit_wait_seconds(), 0.0);
+  EXPECT_EQ(blocking.fit_log_marginal_likelihood(), background.fit_log_marginal_likelihood());
+  EXPECT_EQ(blocking.learner().gps().kernel().log_params(), background.learner().gps().kernel().log_params());
+  GoalBabblingConfig bad = fit_config(-1);
+  EXPECT_THROW(GoalBabbling(3, 2, Vector::Zero(3), Vector::Ones(3), toy_goals(), bad), std::invalid_argument);
+}
+
 }  // namespace myoctl::control

@@ -5,8 +5,17 @@
 //                 the second half washes the reservoir out;
 //   2. collect    random activation goes on while `opt_obs` learning pairs are
 //                 gathered; the kernel hyperparameters (shared by all muscles)
-//                 are fitted to them by maximum marginal likelihood, the local
-//                 GP set is built with that kernel and learns the pairs;
+//                 are then fitted to them by maximum marginal likelihood;
+//   2b. fit       the fit runs on a worker thread while random activation
+//                 goes on for `fit_window_steps` control steps, so the control
+//                 loop keeps its period (a fit takes 0.5-6 s, a control period
+//                 40-100 ms); at the end of the window the fitted kernel is
+//                 swapped in and the local GP set is built with it. The swap
+//                 happens at that step whatever the fit's wall time, so a run
+//                 is the same for a seed on any machine; a fit that is not
+//                 done by then is waited for (fit_wait_seconds() says how
+//                 long). fit_window_steps = 0 fits inside the step that
+//                 completes the collection (blocking; the stage is skipped);
 //   3. babble     goal-directed babbling for `learn_steps` steps: a goal is
 //                 drawn from the goal set (larger than the trajectory) and
 //                 pursued with held exploration noise until it is reached or
@@ -20,19 +29,23 @@
 // instead of goal-directed ones.
 //
 // One call per control step; see TrackingLearner for the readings. Not
-// thread-safe. Every random choice comes from `seed`.
+// thread-safe: one control thread calls learn_step / track_step; the fit's
+// worker thread touches only its own copies of the data. Every random choice
+// comes from `seed`.
 #pragma once
 
 #include <cstdint>
+#include <future>
 
 #include "myoctl/control/exploration_noise.h"
 #include "myoctl/control/tracking_learner.h"
 #include "myoctl/core/rng.h"
 #include "myoctl/core/types.h"
+#include "myoctl/gp/hyperparameters.h"
 
 namespace myoctl::control {
 
-enum class BabblingStage { kWarmup, kCollect, kBabble, kTrack };
+enum class BabblingStage { kWarmup, kCollect, kFit, kBabble, kTrack };
 std::string to_string(BabblingStage s);
 
 struct GoalBabblingConfig {
@@ -45,6 +58,7 @@ struct GoalBabblingConfig {
   int fit_restarts = 0;             // random restarts of the fit, >= 0
   int fit_evaluations = 150;        // likelihood evaluations per start, >= 1
   double esn_min_lengthscale = 1.0; // lower bound of the fitted reservoir lengthscales, > 0
+  int fit_window_steps = 100;       // control steps the background fit is given, >= 0 (0: blocking fit)
   // Also train the GPs on the collected random-activation pairs. Off by
   // default: random activation of antagonists is redundant (many commands,
   // one displacement), and averaging over those solutions is what goal
@@ -75,7 +89,8 @@ class GoalBabbling {
   const Vector& track_step(const MatrixRef& sensors, const VectorRef& position, const VectorRef& goal);
 
   BabblingStage stage() const { return stage_; }
-  // Steps taken in stages 1–3 so far, and their total.
+  // Steps taken in stages 1–3 so far, and their total (exact when no marker
+  // goes missing while collecting).
   int learning_steps_done() const { return step_; }
   int learning_steps_total() const;
   const Vector& goal() const { return goal_; }
@@ -84,11 +99,34 @@ class GoalBabbling {
   double fit_log_marginal_likelihood() const { return fit_lml_; }
   // Number of learning pairs the GPs have been trained on.
   Index n_learned() const { return n_learned_; }
+  // Wall time of the hyperparameter fit itself, on its thread (s; NaN before).
+  double fit_seconds() const { return fit_seconds_; }
+  // How long the swap step waited for a fit still running at the end of the
+  // window (s; 0 when it was done in time, NaN before the swap).
+  double fit_wait_seconds() const { return fit_wait_seconds_; }
 
  private:
   void draw_goal();
   const Vector& random_command();
-  void fit_and_configure();
+  // The fit of the collected pairs, as a self-contained job (own copies).
+  // It also builds the local GP set for the fitted kernel, so the control
+  // thread only swaps pointers.
+  struct FitJob {
+    Matrix X, U;
+    std::unique_ptr<gp::Kernel> initial;
+    gp::HyperparameterFitSettings settings;
+    Vector offset;
+    TrackingLearnerConfig learner;
+    Index n_inputs = 0, n_outputs = 0;
+  };
+  struct FitDone {
+    gp::HyperparameterFit fit;
+    std::unique_ptr<gp::LocalGPSet> gps;
+    double seconds = 0.0;
+  };
+  FitJob prepare_fit();
+  static FitDone run_fit(FitJob job);
+  void configure(FitDone done, const Vector& offset);
 
   GoalBabblingConfig config_;
   TrackingLearner learner_;
@@ -103,6 +141,10 @@ class GoalBabbling {
   Matrix opt_X_, opt_U_;
   Index n_opt_ = 0, n_learned_ = 0;
   double fit_lml_;
+  double fit_seconds_, fit_wait_seconds_;
+  int fit_step_ = 0;
+  Vector fit_offset_;
+  std::future<FitDone> fit_future_;  // the running fit (kFit only)
   Vector x_pair_, u_pair_;
 };
 

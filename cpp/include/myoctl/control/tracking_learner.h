@@ -121,6 +121,14 @@ class TrackingLearner {
   // data the learner commands the offset, not zero. Until it is called,
   // learn() does nothing. Calling it again starts an empty set.
   void configure_gp(const gp::Kernel& kernel, const VectorRef& command_offset);
+  // configure_gp() in two halves, so the slow one can run off the control
+  // thread: make_gp_set() builds the (empty, preallocated: max_models ×
+  // max_points² doubles, tens of ms) local GP set for a learner of this
+  // config and these dimensions, touching no learner; install_gp_set() moves
+  // it in (n_inputs == n_gp_inputs(), n_outputs == n_commands()).
+  static std::unique_ptr<gp::LocalGPSet> make_gp_set(const TrackingLearnerConfig& config, Index n_inputs,
+                                                     Index n_outputs, const gp::Kernel& kernel);
+  void install_gp_set(std::unique_ptr<gp::LocalGPSet> gps, const VectorRef& command_offset);
   const Vector& command_offset() const { return offset_; }
   // Sets max_displacement (task units, > 0).
   void set_max_displacement(double value);

@@ -254,12 +254,14 @@ def compare(rows: list[dict], grid_keys: list[str], reference: Mapping[str, Any]
     return out
 
 
-def _summary_figure(out: str, rows: list[dict], grid_keys: list[str], metrics: list[str], title: str) -> str:
+def _summary_figure(out: str, rows: list[dict], grid_keys: list[str], metrics: list[str], title: str,
+                    reference_lines: Optional[Mapping[str, tuple]] = None) -> str:
     from .results import figure_backend
 
     figure_backend()
     import matplotlib.pyplot as plt
 
+    reference_lines = reference_lines or {}
     panels = grid_keys or ["seed"]
     fig, axes = plt.subplots(len(metrics), len(panels), figsize=(4.8 * len(panels), 3.6 * len(metrics)),
                              squeeze=False)
@@ -285,11 +287,16 @@ def _summary_figure(out: str, rows: list[dict], grid_keys: list[str], metrics: l
                     ax.plot(x_i + off + np.asarray(jitter), vals, ".", color="0.55", ms=4, zorder=1)
                     ax.errorbar(x_i + off, m, yerr=s, fmt="o", color=f"C{s_i}", capsize=4, zorder=2,
                                 label=label if x_i == 0 else None)
+            for r_i, (label, key) in enumerate(reference_lines.get(metric, ())):
+                m, _, n = _mean_sd([r.get(key) for r in rows])
+                if n:
+                    ax.axhline(m, color=("tab:red", "tab:green", "tab:purple")[r_i % 3], ls=(":", "--", "-.")[r_i % 3],
+                               lw=1, label=label, zorder=0)
             ax.set_xticks(range(len(xs)))
             ax.set_xticklabels([str(x) for x in xs], rotation=20 if len(xs) > 3 else 0)
             ax.set_xlabel(key)
             ax.set_ylabel(metric)
-            if len(series) > 1:
+            if len(series) > 1 or reference_lines.get(metric):
                 ax.legend(fontsize=7)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
@@ -340,7 +347,10 @@ def summarise(out: str) -> dict:
     figs = []
     if rows:
         title = f"{sweep_doc['experiment']} sweep ({sweep_doc.get('preset') or 'config'}), {len(rows)} runs"
-        figs.append(_summary_figure(out, rows, grid_keys, metrics, title))
+        from . import experiments
+
+        lines = experiments.get(sweep_doc["experiment"]).reference_lines
+        figs.append(_summary_figure(out, rows, grid_keys, metrics, title, lines))
     sweep_doc["figures"] = figs
     write_json_atomic(os.path.join(out, SWEEP), sweep_doc)
     return summary

@@ -24,15 +24,19 @@ def tiny_config(**changes):
 
 
 def test_quick_sim1_learns_to_track_the_ellipse():
-    # Stated bound: on --quick (3,000 babbling steps, about 2 s) the learner
-    # tracks within 0.15 of the semi-major axis (median of three seeds, none
-    # worse than 0.3). A hand resting at the ellipse's centre would score about
-    # 0.8 (the RMS distance of the ellipse from its centre over 0.10 m).
-    cfg = tracking.quick(tracking.SIM1)
-    runs = [tracking.run(cfg, seed=s)["metrics"] for s in range(3)]
-    rel = sorted(r["rmse_relative"] for r in runs)
-    assert rel[1] < 0.15, rel
-    assert rel[-1] < 0.3, rel
+    # Stated bounds on --quick (3,000 babbling steps, about 3 s), three seeds.
+    # Our protocol (the goal `delay` steps ahead, the last lap scored): median
+    # < 0.15 of the semi-major axis, none worse than 0.3. The paper's (the next
+    # point each step, every lap scored, so the dead time and the first lap
+    # count): median < 0.25, every seed below half of a hand resting at the
+    # centre (about 0.8 of the semi-major axis).
+    for protocol, median, worst in (("ours", 0.15, 0.3), ("paper", 0.25, None)):
+        cfg = with_overrides(tracking.quick(tracking.SIM1), {"evaluation.protocol": protocol})
+        runs = [tracking.run(cfg, seed=s)["metrics"] for s in range(3)]
+        rel = sorted(r["rmse_relative"] for r in runs)
+        assert rel[1] < median, (protocol, rel)
+        bound = worst if worst is not None else 0.5 * runs[0]["reference_still_centre_relative"]
+        assert rel[-1] < bound, (protocol, rel)
 
 
 def test_camera_variant_sees_the_tag_every_frame_and_other_presets_refuse():
@@ -102,3 +106,51 @@ def test_run_writes_result_and_figures(tmp_path):
     assert saved["preset"] == "" and saved["config"]["babbling"]["learn_steps"] == 3000
     for f in ("tracking_laps.png", "tracking_xy.png", "learning_curve.png"):
         assert (tmp_path / "r" / f).stat().st_size > 1000
+
+
+def test_scoring_on_a_synthetic_trace_with_a_known_error():
+    traj = trajectories.ellipse((0.0, 0.0), 0.1, 0.06, 20)
+    n = len(traj)
+    target = traj[(np.arange(3 * n) + 1) % n]
+    # Laps 1-2 off by 3 mm in x, lap 3 by 1 mm: paper scores all laps, ours the last one.
+    hand = target.copy()
+    hand[: 2 * n, 0] += 0.003
+    hand[2 * n:, 0] += 0.001
+    hand[5] = np.nan  # a missing frame is left out
+    paper = tracking.score(hand, traj, "paper", eval_laps=1, normaliser_m=0.1)
+    ours = tracking.score(hand, traj, "ours", eval_laps=1, normaliser_m=0.1)
+    expected_all = np.sqrt((19 * 0.003 ** 2 + 20 * 0.003 ** 2 + 20 * 0.001 ** 2) / 59)
+    assert paper["rmse_m"] == pytest.approx(expected_all, rel=1e-12)
+    assert paper["rmse_relative"] == pytest.approx(expected_all / 0.1)
+    assert ours["rmse_m"] == pytest.approx(0.001, rel=1e-12)
+    assert paper["rmse_last_laps_m"] == ours["rmse_m"] and ours["rmse_all_laps_m"] == paper["rmse_m"]
+    np.testing.assert_allclose(paper["lap_rmse_m"][1:], [0.003, 0.001], rtol=1e-12)
+    assert paper["missing_fraction"] == pytest.approx(1 / 60)
+    # The reference lines: a hand at the centre, a hand one step late.
+    assert paper["reference_still_centre_m"] == pytest.approx(np.sqrt(np.mean(np.sum(traj ** 2, axis=1))))
+    still = tracking.score(np.zeros_like(hand), traj, "paper", 1, 0.1)
+    assert still["rmse_m"] == pytest.approx(paper["reference_still_centre_m"])
+    late = tracking.score(np.tile(traj, (3, 1)), traj, "paper", 1, 0.1)
+    assert late["rmse_m"] == pytest.approx(paper["reference_one_step_late_m"])
+    with pytest.raises(ValueError, match="protocol"):
+        tracking.score(hand, traj, "mine", 1, 0.1)
+    with pytest.raises(ValueError, match="hand_xy"):
+        tracking.score(hand[:-1], traj, "paper", 1, 0.1)
+
+
+def test_paper_protocol_hands_the_next_point_and_ours_the_point_delay_steps_ahead():
+    # Same learning (same seed): the tracking phase differs only in the goal.
+    a = tracking.run(tiny_config(**{"evaluation.protocol": "paper"}), seed=2)
+    b = tracking.run(tiny_config(**{"evaluation.protocol": "ours"}), seed=2)
+    assert a["metrics"]["protocol"] == "paper" and b["metrics"]["protocol"] == "ours"
+    assert a["metrics"]["n_local_gps"] == b["metrics"]["n_local_gps"]
+    assert not np.array_equal(a["traces"]["hand_xy"], b["traces"]["hand_xy"])  # delay 2: different goals
+    same = tracking.run(tiny_config(**{"evaluation.protocol": "ours", "learner.delay": 1}), seed=2)
+    paper1 = tracking.run(tiny_config(**{"evaluation.protocol": "paper", "learner.delay": 1}), seed=2)
+    np.testing.assert_array_equal(same["traces"]["hand_xy"], paper1["traces"]["hand_xy"])  # delay 1: same goals
+
+
+def test_learning_can_be_frozen_while_tracking():
+    on = tracking.run(tiny_config(), seed=3)["metrics"]
+    off = tracking.run(tiny_config(**{"evaluation.learn_while_tracking": False}), seed=3)["metrics"]
+    assert off["n_learned"] < on["n_learned"]

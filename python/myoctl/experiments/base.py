@@ -88,6 +88,9 @@ class Experiment:
     headline_metric: str = ""
     claims: tuple[Claim, ...] = ()
     flags: tuple[Flag, ...] = ()
+    # Lines a trivial controller reaches, drawn beside a metric in sweep figures:
+    # metric -> ((label, metric holding the line's value), ...).
+    reference_lines: Mapping[str, tuple] = field(default_factory=dict)
     video: bool = False       # run() drives a plant and can feed frames to a video
     pending: str = ""         # why it cannot run yet (empty: it can)
 

@@ -32,6 +32,7 @@ from ..results import figure_backend
 from .base import Claim, Experiment, Flag
 
 VARIANTS = ("full", "no_esn", "no_gp", "random_babbling")
+PROTOCOLS = ("paper", "ours")
 TRAJECTORY_KINDS = ("ellipse", "circle", "figure_eight")
 
 
@@ -124,8 +125,13 @@ class TrajectoryConfig(Config):
 class EvaluationConfig(Config):
     """How tracking is scored and filmed."""
 
+    protocol: str = setting("paper", choices=PROTOCOLS,
+                            doc="paper: the goal is the next trajectory point each step, every lap scored; "
+                                "ours: the goal is the point `delay` steps ahead, the last eval_laps scored")
+    learn_while_tracking: bool = setting(True, doc="the learner keeps learning (Algorithm 2) while it tracks")
     laps: int = setting(12, unit="laps", range="[1, 100000]", doc="laps tracked")
-    eval_laps: int = setting(10, unit="laps", range="[1, 100000]", doc="last laps scored (<= laps)")
+    eval_laps: int = setting(10, unit="laps", range="[1, 100000]",
+                             doc="last laps scored by protocol ours (<= laps); also reported under paper")
     video_laps: int = setting(2, unit="laps", range="[1, 100000]", doc="last laps filmed by --video (<= laps)")
     video_camera: str = setting("overview", doc="model camera filmed by --video")
     video_width: int = setting(640, unit="px", range="[16, 4096]", doc="video width (even)")
@@ -170,13 +176,34 @@ SIM2 = with_overrides(SIM1, {  # arm6_muscle12: 6-DOF arm, 12 Hill muscles, elli
 # pressures in bar (0..6): the exploration noise is in bar too. The PAM arm
 # hangs at the edge of its reach, so the trajectory is centred on the
 # workspace.
-REAL = with_overrides(SIM2, {
+REAL = with_overrides(SIM2, {  # preset "pam17"
     "plant.model": "arm7_pam17", "plant.control_dt": 0.1, "learner.input_scale": 0.5,
     "babbling.learn_steps": 15000, "babbling.noise_stddev": 0.5, "babbling.goal_enlarge": 1.3,
     "trajectory.kind": "figure_eight", "trajectory.semi_major": 0.12, "trajectory.semi_minor": 0.08,
     "trajectory.n_points": 150, "trajectory.origin": "workspace",
 })
-PRESETS = {"sim1": SIM1, "sim2": SIM2, "real": REAL}
+# The paper's own parameters (its Table I: learn steps, step time, reservoir
+# update period, units, spectral radius, maximum local GPs, points per GP,
+# minimum closeness, delay, hyperparameter points) on our arms; every other
+# setting is ours, as in the preset it derives from.
+PAPER_SIM1 = with_overrides(SIM1, {
+    "plant.control_dt": 0.06, "plant.esn_substeps": 2, "learner.n_units": 200, "learner.spectral_radius": 0.7,
+    "learner.max_models": 5, "learner.max_points": 800, "learner.min_closeness": 0.7, "learner.delay": 1,
+    "babbling.learn_steps": 16000, "babbling.opt_obs": 800,
+})
+PAPER_SIM2 = with_overrides(SIM2, {
+    "plant.control_dt": 0.06, "plant.esn_substeps": 2, "learner.n_units": 180, "learner.spectral_radius": 0.6,
+    "learner.max_models": 25, "learner.max_points": 1500, "learner.min_closeness": 0.3, "learner.delay": 2,
+    "babbling.learn_steps": 30000, "babbling.opt_obs": 600,
+})
+PAPER_PAM17 = with_overrides(REAL, {
+    "plant.control_dt": 0.1, "plant.esn_substeps": 2, "learner.n_units": 200, "learner.spectral_radius": 0.7,
+    "learner.max_models": 10, "learner.max_points": 1100, "learner.min_closeness": 0.35, "learner.delay": 6,
+    "babbling.learn_steps": 20000, "babbling.opt_obs": 400,
+})
+# "pam17", not "real": a simulated arm like the paper's real one (17 PAMs), not hardware.
+PRESETS = {"sim1": SIM1, "sim2": SIM2, "pam17": REAL,
+           "paper_sim1": PAPER_SIM1, "paper_sim2": PAPER_SIM2, "paper_pam17": PAPER_PAM17}
 
 
 def quick(cfg: TrackingConfig) -> TrackingConfig:
@@ -280,6 +307,7 @@ def babbling_config(cfg: TrackingConfig, seed: int) -> control.GoalBabblingConfi
     c.goal_timeout = B.goal_timeout
     c.goal_tolerance = B.goal_tolerance
     c.random_babbling = cfg.variant == "random_babbling"
+    c.learn_while_tracking = cfg.evaluation.learn_while_tracking
     c.seed = seed
     return c
 
@@ -423,9 +451,12 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
     hand_xy = np.zeros((laps * n, 2))
     target_xy = np.zeros((laps * n, 2))
     pos = advance(u)
+    # The goal handed to the controller at step t; both protocols score the
+    # hand after the step against traj[t + 1] (score()).
+    lead = 1 if cfg.evaluation.protocol == "paper" else delay
     for t in range(laps * n):
         t0 = time.perf_counter()
-        u = learner.track_step(sensors, pos, traj[(t + delay) % n])
+        u = learner.track_step(sensors, pos, traj[(t + lead) % n])
         ctrl_time.append(time.perf_counter() - t0)
         ctrl_stage.append("track")
         pos = advance(u)
@@ -435,22 +466,15 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
             filmer.frame()
     stage_time["track"] = time.perf_counter() - t_stage
 
-    err = np.linalg.norm(hand_xy - target_xy, axis=1)
-    lap_rmse = np.sqrt(np.nanmean(err.reshape(laps, n) ** 2, axis=1))
-    eval_err = err[-cfg.evaluation.eval_laps * n:]
-    rmse = float(np.sqrt(np.nanmean(eval_err ** 2)))
     ctrl_time = np.asarray(ctrl_time)
-    metrics = {
-        "rmse_m": rmse,
-        "rmse_relative": rmse / cfg.trajectory.semi_major,
-        "lap_rmse_m": lap_rmse,
-        "missing_fraction": float(np.mean(~np.isfinite(err))),
+    metrics = score(hand_xy, traj, cfg.evaluation.protocol, cfg.evaluation.eval_laps, cfg.trajectory.semi_major)
+    metrics.update({
         "n_local_gps": int(learner.n_models),
         "n_gp_points": int(learner.n_points),
         "n_learned": int(learner.n_learned),
         "fit_log_marginal_likelihood": learner.fit_log_marginal_likelihood,
         "babbling_closest_approach_m": _closest_approach_summary(goal_dist, goal_start),
-    }
+    })
     timing = {
         "stage_s": stage_time,
         # Every learner step from the one that starts the fit (through the
@@ -470,6 +494,52 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
     traces = {"hand_xy": hand_xy, "target_xy": target_xy, "trajectory": traj, "goal_dist": np.asarray(goal_dist),
               "goal_start": np.asarray(goal_start, bool), "points_per_lap": n}
     return {"metrics": metrics, "timing": timing, "traces": traces}
+
+
+def score(hand_xy: np.ndarray, traj: np.ndarray, protocol: str, eval_laps: int, normaliser_m: float) -> dict:
+    """Tracking error of a trace: ``hand_xy`` (laps * n, 2) is the hand after
+    each tracking step t, scored against the trajectory point traj[(t + 1) % n]
+    (n = len(traj)). Protocol ``paper`` scores every lap, ``ours`` the last
+    ``eval_laps``; both are reported. Missing hand positions (NaN) are left
+    out. ``normaliser_m`` divides the RMSEs into the relative ones.
+
+    Two reference lines a trivial controller reaches: a hand resting at the
+    trajectory's centre, and a hand on the path one step late (at traj[t]
+    when it should be at traj[t + 1]).
+    """
+    if protocol not in PROTOCOLS:
+        raise ValueError(f"protocol must be one of {', '.join(PROTOCOLS)}, got {protocol!r}")
+    n = len(traj)
+    if hand_xy.ndim != 2 or hand_xy.shape[1] != traj.shape[1] or len(hand_xy) % n:
+        raise ValueError(f"hand_xy: expected (laps * {n}, {traj.shape[1]}), got {hand_xy.shape}")
+    laps = len(hand_xy) // n
+    if not 1 <= eval_laps <= laps:
+        raise ValueError(f"eval_laps must be in [1, {laps}], got {eval_laps}")
+    target = traj[(np.arange(len(hand_xy)) + 1) % n]
+    err = np.linalg.norm(hand_xy - target, axis=1)
+
+    def rms(e):
+        return float(np.sqrt(np.nanmean(e ** 2)))
+
+    all_laps, last_laps = rms(err), rms(err[-eval_laps * n:])
+    still = rms(np.linalg.norm(traj - traj.mean(axis=0), axis=1))
+    late = rms(np.linalg.norm(traj - np.roll(traj, -1, axis=0), axis=1))
+    rmse = all_laps if protocol == "paper" else last_laps
+    return {
+        "protocol": protocol,
+        "rmse_m": rmse,
+        "rmse_relative": rmse / normaliser_m,
+        "normaliser_m": normaliser_m,
+        "normaliser": "the trajectory's semi-major axis (our choice: the paper states no normaliser)",
+        "rmse_all_laps_m": all_laps,
+        "rmse_last_laps_m": last_laps,
+        "lap_rmse_m": np.sqrt(np.nanmean(err.reshape(laps, n) ** 2, axis=1)),
+        "reference_still_centre_m": still,
+        "reference_still_centre_relative": still / normaliser_m,
+        "reference_one_step_late_m": late,
+        "reference_one_step_late_relative": late / normaliser_m,
+        "missing_fraction": float(np.mean(~np.isfinite(err))),
+    }
 
 
 def _closest_approaches(goal_dist, goal_start) -> tuple[np.ndarray, np.ndarray]:
@@ -517,8 +587,8 @@ def figures(cfg: TrackingConfig, r: dict, out_dir: str) -> list[str]:
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title(f"{label}: {k} successive laps, RMSE {1e3 * m['rmse_m']:.1f} mm "
-                 f"({m['rmse_relative']:.3f} rel.)", fontsize=10)
+    ax.set_title(f"{label}: last {k} laps; RMSE ({m['protocol']} protocol) {1e3 * m['rmse_m']:.1f} mm "
+                 f"({m['rmse_relative']:.3f} rel.)", fontsize=9)
     ax.legend(loc="upper right")
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "tracking_laps.png"), dpi=120)
@@ -549,7 +619,13 @@ def figures(cfg: TrackingConfig, r: dict, out_dir: str) -> list[str]:
     axes[0].set_xlabel("babbling step")
     axes[0].set_ylabel("closest approach to the goal (mm)")
     axes[0].set_title("goal babbling")
-    axes[1].plot(np.arange(1, len(m["lap_rmse_m"]) + 1), 1e3 * np.asarray(m["lap_rmse_m"]), "o-")
+    axes[1].plot(np.arange(1, len(m["lap_rmse_m"]) + 1), 1e3 * np.asarray(m["lap_rmse_m"]), "o-", label="learner")
+    axes[1].axhline(1e3 * m["reference_one_step_late_m"], color="tab:green", ls="--", lw=1,
+                    label="hand on the path, one step late")
+    axes[1].axhline(1e3 * m["reference_still_centre_m"], color="tab:red", ls=":", lw=1,
+                    label="hand still at the centre")
+    axes[1].set_yscale("log")
+    axes[1].legend(fontsize=7, loc="upper right")
     axes[1].set_xlabel("tracking lap")
     axes[1].set_ylabel("RMSE (mm)")
     axes[1].set_title("tracking, learning online")
@@ -562,8 +638,11 @@ def figures(cfg: TrackingConfig, r: dict, out_dir: str) -> list[str]:
 
 def summary(cfg: TrackingConfig, r: dict) -> str:
     m, t = r["metrics"], r["timing"]
-    return (f"{cfg.plant.model} ({cfg.variant}): relative tracking RMSE {m['rmse_relative']:.3f} "
-            f"({1e3 * m['rmse_m']:.1f} mm over {cfg.evaluation.eval_laps} laps), "
+    laps = cfg.evaluation.laps if m["protocol"] == "paper" else cfg.evaluation.eval_laps
+    return (f"{cfg.plant.model} ({cfg.variant}, {m['protocol']} protocol): tracking RMSE "
+            f"{1e3 * m['rmse_m']:.1f} mm over {laps} laps = {m['rmse_relative']:.3f} of the semi-major axis; "
+            f"still hand {m['reference_still_centre_relative']:.3f}, one step late "
+            f"{m['reference_one_step_late_relative']:.3f}; "
             f"{t['control_step_ms']['mean']:.2f} ms per control step (max {t['control_step_ms']['max']:.1f}) "
             f"of {1e3 * cfg.plant.control_dt:.0f} ms")
 
@@ -571,26 +650,36 @@ def summary(cfg: TrackingConfig, r: dict) -> str:
 # ---------------------------------------------------------------------------
 # The paper's claims (Hartmann et al.), set beside ours by the report
 
-_OUR_PROTOCOL = ("paper: RMSE 'of 0.15 / 0.3' with no unit or normaliser stated. Ours: RMSE in the task "
-                 "plane divided by the trajectory's semi-major axis (our choice of normaliser); the "
-                 "controller is given the point `delay` steps ahead; the last eval_laps of laps are scored "
-                 "while it keeps learning")
+_PAPER_NOTE = ("the paper gives 'RMSEs 0.15 and 0.3' with no unit and no normaliser. Here: its goal timing "
+               "(the next trajectory point each step) and every lap scored, while learning goes on; the error in "
+               "the task plane x-y (the paper's marker is 3-D), divided by the trajectory's semi-major axis (our "
+               "choice of normaliser); RMSE in metres in result.json")
+_OURS_NOTE = ("our protocol, not the paper's: the controller is given the point `delay` steps ahead (the dead "
+              "time drops out of the error) and only the last eval_laps laps are scored (a burn-in)")
+_BEATS_NOTE = ("Welch's t-test over the sweep's seeds, p < 0.01 (the paper states no test), under the paper's "
+               "protocol; error measure as for the RMSE claims")
 
-CLAIMS = (
-    Claim("sim1_rmse", "2-DOF arm, 4 muscles (Sim1): tracking RMSE 0.15", "0.15 (unitless)", "rmse_relative",
-          "<=", 0.15, where={"plant.model": "arm2_muscle4", "variant": "full"}, protocol=_OUR_PROTOCOL,
-          unit="relative"),
-    Claim("sim2_rmse", "6-DOF arm, 12 muscles (Sim2): tracking RMSE 0.3", "0.3 (unitless)", "rmse_relative",
-          "<=", 0.3, where={"plant.model": "arm6_muscle12", "variant": "full"}, protocol=_OUR_PROTOCOL,
-          unit="relative"),
-) + tuple(
-    Claim(f"sim2_beats_{v}", f"the full model tracks better than the {v.replace('_', ' ')} ablation",
-          "better (no test stated)", "rmse_relative", "<", 0.01, where={"plant.model": "arm6_muscle12"},
-          kind="beats", cell={"variant": v},
-          protocol="ours: Welch's t-test over the sweep's seeds, p < 0.01 (the paper states no test); the error "
-                   "measure of the RMSE claims", unit="relative")
-    for v in VARIANTS[1:]
-)
+
+def _rmse_claims(key: str, arm: str, model: str, paper: float) -> tuple:
+    """The paper's RMSE on one arm: under its protocol (the headline) and under ours (labelled)."""
+    where = {"plant.model": model, "variant": "full"}
+    return (
+        Claim(f"{key}_rmse", f"{arm}: tracking RMSE {paper:g}", f"{paper:g} (no unit stated)", "rmse_relative",
+              "<=", paper, where=dict(where, **{"evaluation.protocol": "paper"}), protocol=_PAPER_NOTE,
+              unit="relative"),
+        Claim(f"{key}_rmse_ours", f"{arm}: tracking RMSE {paper:g} — our protocol", f"{paper:g} (no unit stated)",
+              "rmse_relative", "<=", paper, where=dict(where, **{"evaluation.protocol": "ours"}),
+              protocol=_OURS_NOTE, unit="relative"),
+    )
+
+
+CLAIMS = (_rmse_claims("sim1", "Sim1 (2-DOF arm, 4 muscles)", "arm2_muscle4", 0.15)
+          + _rmse_claims("sim2", "Sim2 (6-DOF arm, 12 muscles)", "arm6_muscle12", 0.3)
+          + tuple(Claim(f"sim2_beats_{v}", f"the full model tracks better than the {v.replace('_', ' ')} ablation",
+                        "better (no test stated)", "rmse_relative", "<", 0.01,
+                        where={"plant.model": "arm6_muscle12", "evaluation.protocol": "paper"},
+                        kind="beats", cell={"variant": v}, protocol=_BEATS_NOTE, unit="relative")
+                  for v in VARIANTS[1:]))
 
 
 EXPERIMENT = Experiment(
@@ -605,6 +694,10 @@ EXPERIMENT = Experiment(
     summary=summary,
     headline_metric="rmse_relative",
     claims=CLAIMS,
+    reference_lines={"rmse_relative": (("hand still at the centre", "reference_still_centre_relative"),
+                                       ("hand on the path, one step late", "reference_one_step_late_relative")),
+                     "rmse_m": (("hand still at the centre", "reference_still_centre_m"),
+                                ("hand on the path, one step late", "reference_one_step_late_m"))},
     flags=(Flag("camera", "sensing.camera", "true",
                 "observe the hand through the camera and AprilTag tracking (sim1)"),),
     video=True,

@@ -2,23 +2,32 @@
 //
 // A Plant's readings are overwritten by its next step, so step(), observe(),
 // ground_truth() return copies owned by Python; the arrays of such a copy are
-// read-only views into it (kept alive by it). No view into the Plant escapes.
+// read-only views into it (kept alive by it). The robot's description
+// (Plant.description and the Plant properties that report it) is immutable:
+// its arrays are read-only views that keep the plant alive.
 #include "bindings.h"
 #include "myoctl/sim/model_files.h"
 #include "myoctl/sim/mujoco_handles.h"
 #include "myoctl/sim/pam.h"
 #include "myoctl/sim/plant.h"
+#include "myoctl/sim/plant_description.h"
 
 namespace myoctl::bindings {
+namespace {
 
-void bind_sim(py::module_& m) {
-  using namespace myoctl::sim;
+using namespace myoctl::sim;
+
+// Model lookup and the MuJoCo version (model_files.h, mujoco_handles.h).
+void bind_model_files(py::module_& m) {
   m.def("models", &bundled_models, "Names of the bundled MJCF models (sorted).");
   m.def("find_model", &find_model, py::arg("name_or_path"), "Path of a bundled model, or the given file.");
   m.def("model_search_path", &model_search_path, "Directories searched for bundled models, in order.");
   m.def("add_model_dir", &add_model_dir, py::arg("dir"), "Search `dir` for models too.");
   m.def("mujoco_version", &mujoco_version, "Version of the MuJoCo library in use.");
+}
 
+// PamParams and the static PAM force law (pam.h).
+void bind_pam_params(py::module_& m) {
   py::class_<PamParams>(m, "PamParams", R"doc(
 Parameters of one McKibben pneumatic artificial muscle (see ``pam_static_force``).
 
@@ -59,7 +68,10 @@ float
 )doc");
   m.def("pam_max_contraction", &pam_max_contraction, py::arg("params"),
         "Maximal contraction (1 - sqrt(b/a)) / k, where the static force reaches zero.");
+}
 
+// Marker (plant_description.h).
+void bind_marker(py::module_& m) {
   py::class_<Marker>(m, "Marker", "A marker site of a model and the AprilTag it carries (if any).")
       .def_readonly("name", &Marker::name, "site name")
       .def_readonly("site", &Marker::site, "MuJoCo site id")
@@ -69,7 +81,10 @@ float
       .def("__repr__", [](const Marker& k) {
         return "Marker(" + k.name + ", body=" + k.body + ", tag_id=" + std::to_string(k.tag_id) + ")";
       });
+}
 
+// SensorNoise (sensor_noise.h).
+void bind_sensor_noise(py::module_& m) {
   py::class_<SensorNoise>(m, "SensorNoise", "A model's sensor noise (std) and quantisation (step) per channel.")
       .def_readonly("joint_position_std", &SensorNoise::joint_position_std, "rad (or m)")
       .def_readonly("joint_position_step", &SensorNoise::joint_position_step, "rad (or m)")
@@ -82,7 +97,10 @@ float
       .def_readonly("marker_position_std", &SensorNoise::marker_position_std, "m per axis")
       .def_readonly("marker_rotation_std", &SensorNoise::marker_rotation_std, "rad per axis")
       .def_property_readonly("exact", &SensorNoise::exact, "True when no channel has noise or quantisation");
+}
 
+// Observation (plant.h): a Python-owned copy of a reading.
+void bind_observation(py::module_& m) {
   py::class_<Observation>(m, "Observation", R"doc(
 What the plant's sensors report at the end of a control period: noisy and
 quantised as the model configures. A copy owned by Python: the plant's next
@@ -98,7 +116,10 @@ one to modify it).
       .def_readonly("pressures", &Observation::pressures, "(n_pams,) PAM gauge pressures, bar")
       .def_readonly("joint_positions", &Observation::joint_positions, "(n_joints,) rad or m")
       .def_readonly("joint_velocities", &Observation::joint_velocities, "(n_joints,) rad/s or m/s");
+}
 
+// DynamicsSample (plant.h).
+void bind_dynamics_sample(py::module_& m) {
   py::class_<DynamicsSample>(m, "DynamicsSample", R"doc(
 One consistent inverse-dynamics sample: the state at the start of the last
 physics step of a control period, its acceleration and the actuator torques.
@@ -109,7 +130,10 @@ physics step of a control period, its acceleration and the actuator torques.
       .def_readonly("joint_accelerations", &DynamicsSample::joint_accelerations, "(n_joints,)")
       .def_readonly("joint_torques", &DynamicsSample::joint_torques,
                     "(n_joints,) generalised actuator force on each joint, N m or N");
+}
 
+// GroundTruth (plant.h).
+void bind_ground_truth(py::module_& m) {
   py::class_<GroundTruth>(m, "GroundTruth",
                           "The exact state, for evaluation only (a copy; read-only arrays as in Observation).")
       .def_readonly("time", &GroundTruth::time, "s")
@@ -127,8 +151,74 @@ physics step of a control period, its acceleration and the actuator torques.
       .def_readonly("joint_positions", &GroundTruth::joint_positions, "(n_joints,)")
       .def_readonly("joint_velocities", &GroundTruth::joint_velocities, "(n_joints,)")
       .def_readonly("dynamics", &GroundTruth::dynamics, "DynamicsSample of the last physics step");
+}
 
-  py::class_<Plant>(m, "Plant", R"doc(
+// The read-only properties a Plant and its PlantDescription share (the same
+// names, values and docstrings on both): what the model says about the robot.
+template <typename T>
+void def_description_properties(py::class_<T>& c) {
+  c.def_property_readonly("n_commands", &T::n_commands)
+      .def_property_readonly("command_min", &T::command_min, "(n_commands,) lower bounds")
+      .def_property_readonly("command_max", &T::command_max, "(n_commands,) upper bounds")
+      .def_property_readonly("physics_dt", &T::physics_dt, "physics step, s")
+      .def_property_readonly("clamps_commands", &T::clamps_commands,
+                             "True when out-of-range commands are clamped instead of rejected")
+      .def_property_readonly("command_names", &T::command_names)
+      .def_property_readonly("command_kinds",
+                             [](const T& p) {
+                               std::vector<std::string> k;
+                               for (auto kind : p.command_kinds()) k.emplace_back(to_string(kind));
+                               return k;
+                             },
+                             "'muscle', 'pam', 'position', 'motor' or 'other' per command")
+      .def_property_readonly("markers", &T::markers, "list of Marker")
+      .def_property_readonly("marker_names", &T::marker_names)
+      .def_property_readonly("joint_names", &T::joint_names, "hinge/slide joints, in qpos order")
+      .def_property_readonly("camera_names", &T::camera_names)
+      .def_property_readonly("model_path", &T::model_path)
+      .def_property_readonly("sensor_noise", &T::sensor_noise, "SensorNoise of the model")
+      .def_property_readonly("n_markers", &T::n_markers)
+      .def_property_readonly("n_joints", &T::n_joints)
+      .def_property_readonly("n_pams", &T::n_pams)
+      .def_property_readonly("pam_commands", &T::pam_commands, "command index of each PAM")
+      .def("pam_params", &T::pam_params, py::arg("i"), "PamParams of PAM i (0 <= i < n_pams).")
+      .def_property_readonly("stated_workspace", &T::stated_workspace,
+                             "(3,) workspace extent the model states for its workspace marker, m")
+      .def_property_readonly("workspace_marker", &T::workspace_marker, "index of that marker")
+      .def_property_readonly("home_command", &T::home_command, "(n_commands,) the command that rests at home")
+      .def_property_readonly("has_payload", &T::has_payload);
+}
+
+void bind_plant_description(py::module_& m) {
+  py::class_<PlantDescription> c(m, "PlantDescription", R"doc(
+What a Plant read once from its model: actuator kinds, ranges and names, PAM
+parameters, markers and their tags, joints, cameras, sensor noise, the home
+command, the stated workspace, the payload and the model's settings.
+
+Immutable and read-only; reached through ``Plant.description`` (a view that
+keeps its plant alive). Its arrays are read-only views. It never changes, not
+through faults either (``set_payload``, ``set_body_offset`` and
+``block_joint`` change the plant, not its description).
+)doc");
+  def_description_properties(c);
+  c.def_property_readonly("default_control_dt", &PlantDescription::default_control_dt,
+                          "the model's control period (myoctl_control_dt, else 10 physics steps), s")
+      .def_property_readonly("default_dead_time", &PlantDescription::default_dead_time,
+                             "the model's command dead time (myoctl_dead_time, else 0), s")
+      .def_property_readonly("home_actuator_lengths", &PlantDescription::home_actuator_lengths,
+                             "(n_commands,) transmission lengths at the home posture, m or rad")
+      .def_property_readonly("payload_nominal_mass", &PlantDescription::payload_nominal_mass,
+                             "payload mass as loaded, kg (0 without a payload)")
+      .def_property_readonly("payload_radius", &PlantDescription::payload_radius,
+                             "radius of the payload sphere, m (0 without a payload)")
+      .def("__repr__", [](const PlantDescription& d) {
+        return "PlantDescription('" + d.model_path() + "', n_commands=" + std::to_string(d.n_commands()) +
+               ", n_markers=" + std::to_string(d.n_markers()) + ", n_joints=" + std::to_string(d.n_joints()) + ")";
+      });
+}
+
+void bind_plant(py::module_& m) {
+  py::class_<Plant> c(m, "Plant", R"doc(
 A simulated robot stepped at a fixed control period.
 
 Parameters
@@ -148,8 +238,8 @@ Commands: muscle activations in [0, 1], PAM desired pressures in bar
 [0, p_max], servo target angles in rad, motor torques in N m (see
 ``command_kinds``). A command of the wrong length, NaN or out of range raises
 ValueError (models with ``clamps_commands`` clamp out-of-range values).
-)doc")
-      .def(py::init([](const std::string& name_or_path, std::optional<double> control_dt,
+)doc");
+  c.def(py::init([](const std::string& name_or_path, std::optional<double> control_dt,
                        std::optional<double> dead_time, std::uint64_t seed) {
              PlantConfig c;
              c.control_dt = control_dt;
@@ -160,40 +250,11 @@ ValueError (models with ``clamps_commands`` clamp out-of-range values).
            py::arg("name_or_path"), py::arg("control_dt") = py::none(), py::arg("dead_time") = py::none(),
            py::arg("seed") = 0)
       .def_static("models", &Plant::models, "Names of the bundled models.")
-      .def_property_readonly("n_commands", &Plant::n_commands)
-      .def_property_readonly("command_min", &Plant::command_min, "(n_commands,) lower bounds")
-      .def_property_readonly("command_max", &Plant::command_max, "(n_commands,) upper bounds")
       .def_property_readonly("control_dt", &Plant::control_dt, "control period, s")
-      .def_property_readonly("physics_dt", &Plant::physics_dt, "physics step, s")
       .def_property_readonly("physics_steps_per_control", &Plant::physics_steps_per_control)
       .def_property_readonly("dead_time", &Plant::dead_time, "command dead time, s")
       .def_property_readonly("dead_time_steps", &Plant::dead_time_steps, "command dead time, physics steps")
-      .def_property_readonly("clamps_commands", &Plant::clamps_commands,
-                             "True when out-of-range commands are clamped instead of rejected")
       .def_property_readonly("seed", &Plant::seed)
-      .def_property_readonly("command_names", &Plant::command_names)
-      .def_property_readonly("command_kinds",
-                             [](const Plant& p) {
-                               std::vector<std::string> k;
-                               for (auto kind : p.command_kinds()) k.emplace_back(to_string(kind));
-                               return k;
-                             },
-                             "'muscle', 'pam', 'position', 'motor' or 'other' per command")
-      .def_property_readonly("markers", &Plant::markers, "list of Marker")
-      .def_property_readonly("marker_names", &Plant::marker_names)
-      .def_property_readonly("joint_names", &Plant::joint_names, "hinge/slide joints, in qpos order")
-      .def_property_readonly("camera_names", &Plant::camera_names)
-      .def_property_readonly("model_path", &Plant::model_path)
-      .def_property_readonly("sensor_noise", &Plant::sensor_noise, "SensorNoise of the model")
-      .def_property_readonly("n_markers", &Plant::n_markers)
-      .def_property_readonly("n_joints", &Plant::n_joints)
-      .def_property_readonly("n_pams", &Plant::n_pams)
-      .def_property_readonly("pam_commands", &Plant::pam_commands, "command index of each PAM")
-      .def("pam_params", &Plant::pam_params, py::arg("i"), "PamParams of PAM i (0 <= i < n_pams).")
-      .def_property_readonly("stated_workspace", &Plant::stated_workspace,
-                             "(3,) workspace extent the model states for its workspace marker, m")
-      .def_property_readonly("workspace_marker", &Plant::workspace_marker, "index of that marker")
-      .def_property_readonly("home_command", &Plant::home_command, "(n_commands,) the command that rests at home")
       .def("step", &Plant::step, py::arg("command"), py::call_guard<py::gil_scoped_release>(),
            py::return_value_policy::copy, R"doc(
 Apply a command for one control period.
@@ -232,8 +293,24 @@ quat : ndarray, shape (4,)
 )doc")
       .def("set_payload", &Plant::set_payload, py::arg("mass"), "Payload mass in kg (models with a 'payload' body).")
       .def_property_readonly("payload_mass", &Plant::payload_mass, "kg")
-      .def_property_readonly("has_payload", &Plant::has_payload)
       .def("clear_faults", &Plant::clear_faults, "Release all joints, remove body offsets, restore the payload.");
+  def_description_properties(c);
+  c.def_property_readonly("description", &Plant::description, py::return_value_policy::reference_internal,
+                          "PlantDescription: what the plant read from its model (read-only; keeps the plant alive)");
+}
+
+}  // namespace
+
+void bind_sim(py::module_& m) {
+  bind_model_files(m);
+  bind_pam_params(m);
+  bind_marker(m);
+  bind_sensor_noise(m);
+  bind_observation(m);
+  bind_dynamics_sample(m);
+  bind_ground_truth(m);
+  bind_plant_description(m);
+  bind_plant(m);
 }
 
 }  // namespace myoctl::bindings

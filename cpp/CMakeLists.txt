@@ -14,6 +14,7 @@ set(MYOCTL_SIM_SOURCES
   src/sim/mujoco_handles.cpp
   src/sim/pam.cpp
   src/sim/plant.cpp
+  src/sim/plant_description.cpp
   src/sim/sensor_noise.cpp
 )
 include(src/gp/sources.cmake OPTIONAL)

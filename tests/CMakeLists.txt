@@ -14,6 +14,7 @@ set(MYOCTL_CPP_TESTS
   cpp/support/count_allocations.cpp
   cpp/sim/test_pam.cpp
   cpp/sim/test_plant.cpp
+  cpp/sim/test_plant_description.cpp
   cpp/sim/test_sim_parts.cpp
 )
 include(cpp/gp/tests.cmake OPTIONAL)

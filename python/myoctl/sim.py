@@ -3,7 +3,8 @@
 ``Plant(name_or_path, control_dt=None, dead_time=None, seed=0)`` steps a
 bundled model (``models()``) at a fixed control period; ``step(command)``
 returns an ``Observation`` (noisy, quantised sensors), ``ground_truth()`` the
-exact state. Actuation models: Hill muscles (MuJoCo), McKibben PAMs
+exact state; ``Plant.description`` (a ``PlantDescription``) what it read from
+its model, read-only. Actuation models: Hill muscles (MuJoCo), McKibben PAMs
 (``pam_static_force`` and pressure dynamics in C++), position servos, torque
 motors; every command passes a dead time.
 """
@@ -14,6 +15,7 @@ from ._core.sim import (  # noqa: F401
     Observation,
     PamParams,
     Plant,
+    PlantDescription,
     SensorNoise,
     add_model_dir,
     find_model,
@@ -31,6 +33,7 @@ __all__ = [
     "Observation",
     "PamParams",
     "Plant",
+    "PlantDescription",
     "SensorNoise",
     "add_model_dir",
     "find_model",

@@ -196,3 +196,41 @@ def test_benchmark_runs_on_its_quick_setting(tmp_path):
         assert m["realtime_factor"] > 0 and m["simulated_s"] >= 1.9, name
     assert result["target_sim2"]["model"] == "arm6_muscle12"
     assert result["machine"]["mujoco"].startswith("2.2")
+
+
+@pytest.mark.parametrize("name", ["arm2_muscle4", "arm7_pam17"])
+def test_description_reports_what_the_plant_reports_and_is_read_only(name):
+    plant = sim.Plant(name)
+    d = plant.description
+    assert isinstance(d, sim.PlantDescription)
+    assert d.command_names == plant.command_names and d.command_kinds == plant.command_kinds
+    np.testing.assert_array_equal(d.command_min, plant.command_min)
+    np.testing.assert_array_equal(d.command_max, plant.command_max)
+    np.testing.assert_array_equal(d.home_command, plant.home_command)
+    assert d.n_pams == plant.n_pams and d.pam_commands == plant.pam_commands
+    assert d.joint_names == plant.joint_names and d.marker_names == plant.marker_names
+    assert [m.tag_id for m in d.markers] == [m.tag_id for m in plant.markers]
+    assert d.model_path == plant.model_path and d.physics_dt == plant.physics_dt
+    assert d.default_control_dt == pytest.approx(plant.control_dt)
+    assert d.home_actuator_lengths.shape == (plant.n_commands,)
+    with pytest.raises(AttributeError):
+        d.command_names = []
+    with pytest.raises(ValueError, match="read-only"):
+        d.command_min[0] = -5.0
+    with pytest.raises(ValueError, match="pam index"):
+        d.pam_params(d.n_pams)
+
+
+def test_description_keeps_its_plant_alive_and_ignores_faults():
+    import gc
+
+    plant = sim.Plant("arm7_torque")
+    d = plant.description
+    nominal = d.payload_nominal_mass
+    plant.set_payload(0.8)
+    assert plant.payload_mass == 0.8 and d.payload_nominal_mass == nominal
+    assert d.payload_radius == 0.04 and d.has_payload
+    del plant
+    gc.collect()
+    assert d.n_commands == len(d.command_names) == 7
+    assert "PlantDescription(" in repr(d)

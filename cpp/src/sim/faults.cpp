@@ -28,7 +28,7 @@ void Plant::block_joint(const std::string& name) {
   const double q = data_->qpos[m.jnt_qposadr[j]];
   m.jnt_limited[j] = 1;
   m.jnt_range[2 * j] = m.jnt_range[2 * j + 1] = q;
-  m.jnt_solref[mjNREF * j] = 2 * physics_dt_;
+  m.jnt_solref[mjNREF * j] = 2 * physics_dt();
   m.jnt_solref[mjNREF * j + 1] = 1.0;
   it->held = q;
 }
@@ -60,8 +60,8 @@ void Plant::set_body_offset(const std::string& body, const VectorRef& pos, const
   mjtNum dq[4] = {quat[0], quat[1], quat[2], quat[3]};
   if (!(mju_normalize4(dq) > 1e-9)) throw_argument_error("quat", "must not be zero");
   mjModel& m = *model_;
-  const mjtNum* p0 = nominal_body_pos_.data() + 3 * b;
-  const mjtNum* q0 = nominal_body_quat_.data() + 4 * b;
+  const mjtNum* p0 = description_.nominal_body_pos().data() + 3 * b;
+  const mjtNum* q0 = description_.nominal_body_quat().data() + 4 * b;
   mjtNum dp[3] = {pos[0], pos[1], pos[2]}, rotated[3];
   mju_rotVecQuat(rotated, dp, q0);
   for (int k = 0; k < 3; ++k) m.body_pos[3 * b + k] = p0[k] + rotated[k];
@@ -72,15 +72,17 @@ void Plant::set_body_offset(const std::string& body, const VectorRef& pos, const
 }
 
 void Plant::set_payload(double mass) {
-  if (payload_body_ < 0) {
-    throw_argument_error("mass", "model '" + model_path_ + "' has no body named 'payload' to load");
+  const int payload = description_.payload_body();
+  if (payload < 0) {
+    throw_argument_error("mass", "model '" + model_path() + "' has no body named 'payload' to load");
   }
   check_non_negative("mass", mass);
   mjModel& m = *model_;
-  m.body_mass[payload_body_] = mass;
+  m.body_mass[payload] = mass;
   // A solid sphere of radius r: I = 2/5 m r^2 about each axis.
-  const double inertia = 0.4 * mass * payload_radius_ * payload_radius_;
-  for (int k = 0; k < 3; ++k) m.body_inertia[3 * payload_body_ + k] = inertia;
+  const double r = description_.payload_radius();
+  const double inertia = 0.4 * mass * r * r;
+  for (int k = 0; k < 3; ++k) m.body_inertia[3 * payload + k] = inertia;
   // Derived constants (subtree masses, inverse weights) on the scratch data,
   // so the running state is untouched.
   mujoco_call("Plant::set_payload", [&] {
@@ -90,16 +92,19 @@ void Plant::set_payload(double mass) {
   read_truth();
 }
 
-double Plant::payload_mass() const { return payload_body_ >= 0 ? model_->body_mass[payload_body_] : 0.0; }
+double Plant::payload_mass() const { return has_payload() ? model_->body_mass[description_.payload_body()] : 0.0; }
 
 void Plant::clear_faults() {
   while (!blocked_.empty()) release_joint(mj_id2name(model_.get(), mjOBJ_JOINT, blocked_.back().joint));
   mjModel& m = *model_;
-  std::copy(nominal_body_pos_.begin(), nominal_body_pos_.end(), m.body_pos);
-  std::copy(nominal_body_quat_.begin(), nominal_body_quat_.end(), m.body_quat);
-  if (payload_body_ >= 0) {
-    m.body_mass[payload_body_] = payload_nominal_mass_;
-    for (int k = 0; k < 3; ++k) m.body_inertia[3 * payload_body_ + k] = payload_nominal_inertia_[k];
+  const std::vector<mjtNum>& pos = description_.nominal_body_pos();
+  const std::vector<mjtNum>& quat = description_.nominal_body_quat();
+  std::copy(pos.begin(), pos.end(), m.body_pos);
+  std::copy(quat.begin(), quat.end(), m.body_quat);
+  if (has_payload()) {
+    const int payload = description_.payload_body();
+    m.body_mass[payload] = description_.payload_nominal_mass();
+    for (int k = 0; k < 3; ++k) m.body_inertia[3 * payload + k] = description_.payload_nominal_inertia()[k];
     mujoco_call("Plant::clear_faults", [&] { mj_setConst(model_.get(), scratch_.get()); });
   }
   mujoco_call("Plant::clear_faults", [&] { mj_forward(model_.get(), data_.get()); });

@@ -5,15 +5,10 @@
 // returns what the robot's sensors report. The plant behaves like the
 // hardware the papers used, not like an ideal torque source:
 //
-//   - Actuators (kind per command, from the MJCF):
-//       Hill muscles: MuJoCo <muscle> actuators on spatial tendons (activation
-//         dynamics, force-length-velocity); command = activation in [0, 1].
-//       PAMs (McKibben): <general> actuators named "pam_*" on tendons whose
-//         force myoctl computes each physics step (pam.h) and applies pulling
-//         only; command = desired gauge pressure in bar, [0, p_max].
-//       Position servos: MuJoCo <position> actuators on joints; command =
-//         target joint angle (rad) within the joint's range.
-//       Motors: <motor> actuators on joints; command = torque (N m).
+//   - Actuators, one command each: Hill muscles (activation in [0, 1]),
+//     PAMs (desired gauge pressure in bar, [0, p_max], force computed in C++
+//     each physics step, pam.h), position servos (target angle, rad), motors
+//     (torque, N m); see plant_description.h for how each is recognised.
 //   - A command dead time for every actuator: each command reaches the
 //     actuator dead_time_steps() physics steps after step() received it (a
 //     ring buffer), on top of the actuator's own dynamics (muscle activation,
@@ -24,27 +19,16 @@
 //   - Faults and changes: block_joint / release_joint, set_body_offset (a bent
 //     limb, a tool in the gripper), set_payload.
 //
-// Markers are the model's sites whose name starts with "marker" (for example
-// "marker_hand"); their world poses are the robot's "visual" output. A marker
-// with a numeric "tag:<site name>" = "ID SIZE_M" carries an AprilTag of that
-// tag36h11 id and black-square edge; the site frame is the tag frame (z = the
-// tag face's outward normal, x along the tag's x).
+// What the plant reads once from its model (actuator kinds, ranges and names,
+// PAM parameters, markers and tags, joints, home command, workspace, payload,
+// the model's <custom> settings) is its PlantDescription
+// (plant_description.h), immutable for the plant's lifetime; the plant holds
+// it beside its mutable state (mjData, the model's fault edits, delay
+// buffers, PAM states, noise generator, reading buffers). The accessors below
+// that describe the robot return the description's values.
 //
-// Configuration read from the model's <custom> numerics (all optional):
-//   myoctl_control_dt      default control period, s (else 10 physics steps)
-//   myoctl_dead_time       default command dead time, s (else 0)
-//   myoctl_clamp_commands  1: out-of-range commands are clamped to their
-//                          range instead of rejected (the robot's interface
-//                          saturates, e.g. a valve bounding desired pressure)
-//   myoctl_home_command    (n_commands) the command home() applies
-//   myoctl_workspace       stated extent (x, y, z) of the workspace of the
-//                          marker named by the text "myoctl_workspace_marker"
-//                          (else the first marker), m, as the tests measure it
-//   myoctl_payload_radius  radius of the payload sphere for its inertia, m
-//   noise:* / quant:*      sensor noise (sensor_noise.h)
-//   pam:defaults, pam:<actuator> (text)  PAM parameters (pam.h)
-//
-// Thread safety: none; one Plant per thread. Not copyable.
+// Thread safety: none; one Plant per thread (description() excepted: it may
+// be read from any thread while the plant steps). Not copyable.
 #pragma once
 
 #include <cstdint>
@@ -58,6 +42,7 @@
 #include "myoctl/sim/command_delay.h"
 #include "myoctl/sim/mujoco_handles.h"
 #include "myoctl/sim/pam.h"
+#include "myoctl/sim/plant_description.h"
 #include "myoctl/sim/sensor_noise.h"
 
 namespace myoctl::sim {
@@ -72,18 +57,6 @@ struct PlantConfig {
   std::optional<double> dead_time;
   // Seed for every random choice of the plant (the sensor noise).
   std::uint64_t seed = 0;
-};
-
-enum class ActuatorKind { kMuscle, kPam, kPositionServo, kMotor, kOther };
-// "muscle", "pam", "position", "motor", "other".
-const char* to_string(ActuatorKind kind);
-
-struct Marker {
-  std::string name;     // site name, "marker..."
-  int site = -1;        // MuJoCo site id
-  std::string body;     // name of the body carrying it
-  int tag_id = -1;      // tag36h11 id, -1 when the marker carries no tag
-  double tag_size = 0;  // edge of the tag's black square, m (0 when no tag)
 };
 
 // What the sensors report at the end of a control period: noisy and
@@ -139,35 +112,40 @@ class Plant {
   // Bundled model names (same as bundled_models()).
   static std::vector<std::string> models();
 
-  Index n_commands() const { return n_commands_; }
-  const Vector& command_min() const { return command_min_; }
-  const Vector& command_max() const { return command_max_; }
-  double control_dt() const { return physics_dt_ * steps_per_control_; }
-  double physics_dt() const { return physics_dt_; }
-  int physics_steps_per_control() const { return steps_per_control_; }
-  double dead_time() const { return physics_dt_ * dead_time_steps_; }
-  int dead_time_steps() const { return dead_time_steps_; }
-  bool clamps_commands() const { return clamp_commands_; }
-  std::uint64_t seed() const { return seed_; }
-  const std::vector<std::string>& command_names() const { return command_names_; }
-  const std::vector<ActuatorKind>& command_kinds() const { return command_kinds_; }
-  const std::vector<Marker>& markers() const { return markers_; }
-  const std::vector<std::string>& marker_names() const { return marker_names_; }
-  const std::vector<std::string>& joint_names() const { return joint_names_; }
-  const std::vector<std::string>& camera_names() const { return camera_names_; }
-  const std::string& model_path() const { return model_path_; }
-  const SensorNoise& sensor_noise() const { return noise_; }
-  Index n_markers() const { return static_cast<Index>(markers_.size()); }
-  Index n_joints() const { return static_cast<Index>(joint_names_.size()); }
+  // Everything the plant read from its model; immutable, valid as long as
+  // the plant lives.
+  const PlantDescription& description() const { return description_; }
 
-  // PAMs: their number, the command index of each, and their parameters.
-  Index n_pams() const { return static_cast<Index>(pam_commands_.size()); }
-  const std::vector<Index>& pam_commands() const { return pam_commands_; }
-  const PamParams& pam_params(Index i) const;
+  Index n_commands() const { return description_.n_commands(); }
+  const Vector& command_min() const { return description_.command_min(); }
+  const Vector& command_max() const { return description_.command_max(); }
+  double control_dt() const { return physics_dt() * steps_per_control_; }
+  double physics_dt() const { return description_.physics_dt(); }
+  int physics_steps_per_control() const { return steps_per_control_; }
+  double dead_time() const { return physics_dt() * dead_time_steps_; }
+  int dead_time_steps() const { return dead_time_steps_; }
+  bool clamps_commands() const { return description_.clamps_commands(); }
+  std::uint64_t seed() const { return seed_; }
+  const std::vector<std::string>& command_names() const { return description_.command_names(); }
+  const std::vector<ActuatorKind>& command_kinds() const { return description_.command_kinds(); }
+  const std::vector<Marker>& markers() const { return description_.markers(); }
+  const std::vector<std::string>& marker_names() const { return description_.marker_names(); }
+  const std::vector<std::string>& joint_names() const { return description_.joint_names(); }
+  const std::vector<std::string>& camera_names() const { return description_.camera_names(); }
+  const std::string& model_path() const { return description_.model_path(); }
+  const SensorNoise& sensor_noise() const { return description_.sensor_noise(); }
+  Index n_markers() const { return description_.n_markers(); }
+  Index n_joints() const { return description_.n_joints(); }
+
+  // PAMs: their number, the command index of each, and their parameters
+  // (i in [0, n_pams), else std::invalid_argument naming "pam index").
+  Index n_pams() const { return description_.n_pams(); }
+  const std::vector<Index>& pam_commands() const { return description_.pam_commands(); }
+  const PamParams& pam_params(Index i) const { return description_.pam_params(i); }
   // The workspace the model states ("myoctl_workspace"; zeros if none) and
   // the index of the marker it is about (-1 when the model has no marker).
-  const Vector& stated_workspace() const { return workspace_; }
-  Index workspace_marker() const { return workspace_marker_; }
+  const Vector& stated_workspace() const { return description_.stated_workspace(); }
+  Index workspace_marker() const { return description_.workspace_marker(); }
 
   // Applies `command` (dim n_commands, finite, each within [command_min,
   // command_max] unless clamps_commands()) for one control period and returns
@@ -200,7 +178,7 @@ class Plant {
   // The command that holds the robot relaxed at home: muscle activations and
   // PAM pressures 0, servo targets at the home joint angles, torques 0 (or
   // the model's "myoctl_home_command").
-  const Vector& home_command() const { return home_command_; }
+  const Vector& home_command() const { return description_.home_command(); }
 
   // Places the joints at `positions` (dim n_joints, finite, within each
   // limited joint's range), velocities zero, at rest; like home() otherwise.
@@ -223,7 +201,7 @@ class Plant {
   // std::invalid_argument.
   void set_payload(double mass);
   double payload_mass() const;
-  bool has_payload() const { return payload_body_ >= 0; }
+  bool has_payload() const { return description_.has_payload(); }
   // Releases every joint, removes every body offset, restores the payload.
   void clear_faults();
 
@@ -251,40 +229,30 @@ class Plant {
   int joint_id(const std::string& name) const;
   int body_id(const std::string& name) const;
 
-  std::string model_path_;
+  // The MJCF file a plant loads (find_model's answer).
+  struct ModelFile {
+    std::string path;
+  };
+  Plant(ModelFile file, const PlantConfig& config);
+
+  // Mutable: faults edit joint limits, body frames and the payload in place
+  // (the nominal values stay in description_).
   UniqueMjModel model_;
+  const PlantDescription description_;
   UniqueMjData data_;
   UniqueMjData scratch_;  // for mj_setConst after a payload change (only with a payload)
   std::uint64_t seed_ = 0;
   Rng rng_;
-  Index n_commands_ = 0;
-  Vector command_min_, command_max_, home_command_, command_, workspace_;
-  std::vector<ActuatorKind> command_kinds_;
-  std::vector<std::string> command_names_;
-  double physics_dt_ = 0.0;
   int steps_per_control_ = 1;
   int dead_time_steps_ = 0;
-  bool clamp_commands_ = false;
+  Vector command_;  // (n_commands) the validated command of the present step
   std::unique_ptr<CommandDelay> delay_;
-  // PAMs: command index of each, the bank, and its gathered inputs.
-  std::vector<Index> pam_commands_;
+  // PAMs: the bank and its gathered inputs (dim n_pams).
   std::unique_ptr<PamBank> pams_;
   Vector pam_desired_, pam_length_, pam_velocity_;
-  std::vector<Marker> markers_;
-  std::vector<std::string> marker_names_, joint_names_, camera_names_;
-  std::vector<int> joint_ids_, joint_qpos_, joint_dof_;
-  SensorNoise noise_;
   Observation observation_;
   GroundTruth truth_;
-  std::vector<mjtNum> home_qpos_;
-  // Faults: nominal body frames, blocked joints, payload.
-  std::vector<mjtNum> nominal_body_pos_, nominal_body_quat_;
   std::vector<BlockedJoint> blocked_;
-  Index workspace_marker_ = -1;
-  int payload_body_ = -1;
-  double payload_nominal_mass_ = 0.0;
-  double payload_radius_ = 0.0;
-  mjtNum payload_nominal_inertia_[3] = {0, 0, 0};
 };
 
 }  // namespace myoctl::sim

@@ -224,12 +224,12 @@ int camera_arg(const vision::OffscreenRenderer& r, const py::handle& camera) {
                               std::string(py::str(py::type::handle_of(camera).attr("__name__"))));
 }
 
-}  // namespace
+// One binding function per bound class (with the free functions that belong
+// to it), called in registration order by bind_vision.
+using namespace myoctl::vision;
 
-void bind_vision(py::module_& m) {
-  using namespace myoctl::vision;
-
-  // --- poses ------------------------------------------------------------------
+// Pose and rotation_angle (pose.h).
+void bind_pose(py::module_& m) {
   py::class_<Pose>(m, "Pose", R"doc(
 A rigid pose of a frame B in a frame A: ``p_A = rotation @ p_B + position``.
 
@@ -271,8 +271,10 @@ frames have x to the tag's right edge, y to its top edge, z out of its face.
       });
   m.def("rotation_angle", &rotation_angle, py::arg("a"), py::arg("b"),
         "Angle in radians, in [0, pi], of the rotation taking rotation matrix a to b.");
+}
 
-  // --- tag families and textures -------------------------------------------
+// TagFamilyLayout and the family look-ups (tag_family.h).
+void bind_tag_families(py::module_& m) {
   py::class_<TagFamilyLayout>(m, "TagFamilyLayout", R"doc(
 Layout of the tags of one AprilTag family.
 
@@ -312,7 +314,10 @@ Raises
 ValueError
     Unknown family (the message lists the known ones).
 )doc");
+}
 
+// Tag images and MJCF textures (tag_texture.h).
+void bind_tag_textures(py::module_& m) {
   m.def(
       "make_tag_image",
       [](const std::string& family, int id, int pixels) { return to_numpy(make_tag_image(family, id, pixels)); },
@@ -358,8 +363,10 @@ RuntimeError
 )doc");
   m.def("tag_texture_name", &tag_texture_name, py::arg("family"), py::arg("id"),
         "File name the bundled models use for a tag texture, e.g. 'tag36h11_00003.png'.");
+}
 
-  // --- rendering ----------------------------------------------------------
+// OffscreenRenderer and the process GL backend (offscreen_renderer.h).
+void bind_offscreen_renderer(py::module_& m) {
   m.def("process_gl_backend", [] { return to_string(process_gl_backend()); },
         "The GL backend this process renders with ('egl' or 'osmesa'), or 'auto' before any renderer opened.\n\n"
         "MuJoCo 2.2 loads its OpenGL entry points from one library per process, so the first renderer fixes it.");
@@ -501,12 +508,17 @@ Returns
 Pose
     ``p_world = rotation @ p_camera + position``.
 )doc");
+}
 
-  // --- detection ------------------------------------------------------------
+// PoseCandidate (apriltag_tracker.h).
+void bind_pose_candidate(py::module_& m) {
   py::class_<PoseCandidate>(m, "PoseCandidate", "One pose hypothesis of a detected tag.")
       .def_property_readonly("pose", [](const PoseCandidate& c) { return c.pose; })
       .def_readonly("reprojection_error", &PoseCandidate::reprojection_error, "RMS over the 4 corners, px");
+}
 
+// TagDetection (apriltag_tracker.h).
+void bind_tag_detection(py::module_& m) {
   py::class_<TagDetection>(m, "TagDetection", R"doc(
 One detected tag.
 
@@ -554,7 +566,10 @@ ambiguous : bool
         return "TagDetection(id=" + std::to_string(d.id) + ", margin=" + std::to_string(d.decision_margin) +
                ", reprojection_error=" + std::to_string(d.reprojection_error) + ")";
       });
+}
 
+// DetectorSettings (apriltag_tracker.h).
+void bind_detector_settings(py::module_& m) {
   py::class_<DetectorSettings>(m, "DetectorSettings", "libapriltag's detector parameters (see AprilTagTracker).")
       .def_readonly("decimate", &DetectorSettings::decimate)
       .def_readonly("sigma", &DetectorSettings::sigma)
@@ -566,7 +581,10 @@ ambiguous : bool
       .def_readonly("min_decision_margin", &DetectorSettings::min_decision_margin)
       .def_readonly("ambiguity_ratio", &DetectorSettings::ambiguity_ratio)
       .def_readonly("ambiguity_pixels", &DetectorSettings::ambiguity_pixels);
+}
 
+// AprilTagTracker (apriltag_tracker.h).
+void bind_apriltag_tracker(py::module_& m) {
   py::class_<AprilTagTracker>(m, "AprilTagTracker", R"doc(
 AprilTag detection with 6-D pose (libapriltag + OpenCV solvePnP IPPE_SQUARE).
 
@@ -688,8 +706,10 @@ Returns
 list of TagDetection
     Poses and candidates in the world frame.
 )doc");
+}
 
-  // --- marker observation -------------------------------------------------
+// MarkerSpec and tagged_markers (marker_observer.h).
+void bind_marker_spec(py::module_& m) {
   py::class_<MarkerSpec>(m, "MarkerSpec", "A marker: site name, tag id and tag size (m).")
       .def_readonly("site", &MarkerSpec::site)
       .def_readonly("tag_id", &MarkerSpec::tag_id)
@@ -701,7 +721,10 @@ list of TagDetection
   m.def(
       "tagged_markers", [](const sim::Plant& plant) { return tagged_markers(plant.model()); }, py::arg("plant"),
       "The model's markers that carry a tag (numeric \"tag:<site>\" = \"ID SIZE_M\"), in site order.");
+}
 
+// MarkerFrame (marker_observer.h).
+void bind_marker_frame(py::module_& m) {
   py::class_<MarkerFrame>(m, "MarkerFrame", R"doc(
 One observation by a MarkerObserver.
 
@@ -745,7 +768,10 @@ image : numpy.ndarray or None
         if (f.image.data.empty()) return py::none();
         return to_numpy(f.image);
       });
+}
 
+// MarkerObserver (marker_observer.h).
+void bind_marker_observer(py::module_& m) {
   py::class_<MarkerObserver>(m, "MarkerObserver", R"doc(
 Render a plant from one camera, detect its AprilTag markers, report world poses.
 
@@ -818,6 +844,22 @@ ValueError
       .def_property_readonly("renderer", &MarkerObserver::renderer, py::return_value_policy::reference_internal)
       .def_property_readonly("tracker", &MarkerObserver::tracker, py::return_value_policy::reference_internal)
       .def("reset_tracking", &MarkerObserver::reset_tracking, "Forget the previous poses used against the flip ambiguity.");
+}
+
+}  // namespace
+
+void bind_vision(py::module_& m) {
+  bind_pose(m);
+  bind_tag_families(m);
+  bind_tag_textures(m);
+  bind_offscreen_renderer(m);
+  bind_pose_candidate(m);
+  bind_tag_detection(m);
+  bind_detector_settings(m);
+  bind_apriltag_tracker(m);
+  bind_marker_spec(m);
+  bind_marker_frame(m);
+  bind_marker_observer(m);
 }
 
 }  // namespace myoctl::bindings

@@ -27,7 +27,10 @@ void bind_control(py::module_& m) {
   py::class_<TrackingLearnerConfig>(m, "TrackingLearnerConfig",
                                     "ESN + local GP inverse model (the tracking paper's Table I parameters).")
       .def(py::init<>())
-      .def_readwrite("use_esn", &TrackingLearnerConfig::use_esn, "False: the 'no ESN' ablation")
+      .def_readwrite("use_esn", &TrackingLearnerConfig::use_esn,
+                     "False: the 'no ESN' ablation (the reservoir's input, i.e. the instantaneous sensors, as state)")
+      .def_readwrite("feed_command", &TrackingLearnerConfig::feed_command,
+                     "the executed command (normalised to [-1, 1]) is part of the reservoir input (paper §V-B)")
       .def_readwrite("n_units", &TrackingLearnerConfig::n_units)
       .def_readwrite("spectral_radius", &TrackingLearnerConfig::spectral_radius)
       .def_readwrite("input_scale", &TrackingLearnerConfig::input_scale)

@@ -85,17 +85,36 @@ void bind_marker(py::module_& m) {
 
 // SensorNoise (sensor_noise.h).
 void bind_sensor_noise(py::module_& m) {
-  py::class_<SensorNoise>(m, "SensorNoise", "A model's sensor noise (std) and quantisation (step) per channel.")
-      .def_readonly("joint_position_std", &SensorNoise::joint_position_std, "rad (or m)")
-      .def_readonly("joint_position_step", &SensorNoise::joint_position_step, "rad (or m)")
-      .def_readonly("joint_velocity_std", &SensorNoise::joint_velocity_std, "rad/s")
-      .def_readonly("joint_velocity_step", &SensorNoise::joint_velocity_step, "rad/s")
-      .def_readonly("length_std", &SensorNoise::length_std, "m")
-      .def_readonly("length_step", &SensorNoise::length_step, "m")
-      .def_readonly("pressure_std", &SensorNoise::pressure_std, "bar")
-      .def_readonly("pressure_step", &SensorNoise::pressure_step, "bar")
-      .def_readonly("marker_position_std", &SensorNoise::marker_position_std, "m per axis")
-      .def_readonly("marker_rotation_std", &SensorNoise::marker_rotation_std, "rad per axis")
+  py::class_<SensorNoise>(m, "SensorNoise", R"doc(
+Sensor noise (std of white Gaussian noise) and quantisation (step; 0 =
+continuous) per channel. A Plant's is its model's, or the one given as
+Plant(..., noise=SensorNoise(length_std=5e-4, marker_position_std=5e-3)).
+)doc")
+      .def(py::init([](const py::kwargs& kw) {
+             SensorNoise n;
+             py::object o = py::cast(&n, py::return_value_policy::reference);
+             for (const auto& item : kw) {
+               const std::string key = py::str(item.first);
+               if (!py::hasattr(o, key.c_str()) || key.rfind("_", 0) == 0 || key == "exact") {
+                 throw std::invalid_argument("SensorNoise: unknown field '" + key + "'");
+               }
+               const double v = item.second.cast<double>();
+               o.attr(key.c_str()) = v;
+             }
+             validate(n, "SensorNoise");
+             return n;
+           }),
+           "Keyword arguments: any field below (default 0).")
+      .def_readwrite("joint_position_std", &SensorNoise::joint_position_std, "rad (or m)")
+      .def_readwrite("joint_position_step", &SensorNoise::joint_position_step, "rad (or m)")
+      .def_readwrite("joint_velocity_std", &SensorNoise::joint_velocity_std, "rad/s")
+      .def_readwrite("joint_velocity_step", &SensorNoise::joint_velocity_step, "rad/s")
+      .def_readwrite("length_std", &SensorNoise::length_std, "m")
+      .def_readwrite("length_step", &SensorNoise::length_step, "m")
+      .def_readwrite("pressure_std", &SensorNoise::pressure_std, "bar")
+      .def_readwrite("pressure_step", &SensorNoise::pressure_step, "bar")
+      .def_readwrite("marker_position_std", &SensorNoise::marker_position_std, "m per axis")
+      .def_readwrite("marker_rotation_std", &SensorNoise::marker_rotation_std, "rad per axis")
       .def_property_readonly("exact", &SensorNoise::exact, "True when no channel has noise or quantisation");
 }
 
@@ -240,15 +259,17 @@ Commands: muscle activations in [0, 1], PAM desired pressures in bar
 ValueError (models with ``clamps_commands`` clamp out-of-range values).
 )doc");
   c.def(py::init([](const std::string& name_or_path, std::optional<double> control_dt,
-                       std::optional<double> dead_time, std::uint64_t seed) {
+                       std::optional<double> dead_time, std::uint64_t seed, std::optional<SensorNoise> noise) {
              PlantConfig c;
              c.control_dt = control_dt;
              c.dead_time = dead_time;
              c.seed = seed;
+             c.noise = noise;
              return std::make_unique<Plant>(name_or_path, c);
            }),
            py::arg("name_or_path"), py::arg("control_dt") = py::none(), py::arg("dead_time") = py::none(),
-           py::arg("seed") = 0)
+           py::arg("seed") = 0, py::arg("noise") = py::none(),
+           "noise: a SensorNoise replacing the model's (None: the model's noise:* numerics).")
       .def_static("models", &Plant::models, "Names of the bundled models.")
       .def_property_readonly("control_dt", &Plant::control_dt, "control period, s")
       .def_property_readonly("physics_steps_per_control", &Plant::physics_steps_per_control)

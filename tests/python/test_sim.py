@@ -234,3 +234,25 @@ def test_description_keeps_its_plant_alive_and_ignores_faults():
     gc.collect()
     assert d.n_commands == len(d.command_names) == 7
     assert "PlantDescription(" in repr(d)
+
+
+def test_sensor_noise_can_replace_the_models():
+    exact = sim.Plant("arm2_muscle4")
+    assert exact.sensor_noise.exact
+    noise = sim.SensorNoise(marker_position_std=0.005, length_std=0.0005)
+    assert noise.marker_position_std == 0.005 and noise.joint_position_std == 0.0 and not noise.exact
+    noisy = sim.Plant("arm2_muscle4", noise=noise, seed=3)
+    assert noisy.sensor_noise.length_std == 0.0005
+    errs = []
+    for _ in range(400):
+        obs = noisy.step(np.zeros(4))
+        errs.append(obs.marker_positions[0] - noisy.ground_truth().marker_positions[0])
+    assert np.std(errs) == pytest.approx(0.005, rel=0.1)
+    with pytest.raises(ValueError, match="SensorNoise.length_std"):
+        sim.SensorNoise(length_std=-1.0)
+    with pytest.raises(ValueError, match="unknown field 'lenght_std'"):
+        sim.SensorNoise(lenght_std=1.0)
+    bad = sim.SensorNoise()
+    bad.marker_position_std = float("nan")
+    with pytest.raises(ValueError, match="noise.marker_position_std"):
+        sim.Plant("arm2_muscle4", noise=bad)

@@ -154,3 +154,11 @@ def test_learning_can_be_frozen_while_tracking():
     on = tracking.run(tiny_config(), seed=3)["metrics"]
     off = tracking.run(tiny_config(**{"evaluation.learn_while_tracking": False}), seed=3)["metrics"]
     assert off["n_learned"] < on["n_learned"]
+
+
+def test_error_against_the_exact_hand_is_reported_and_differs_only_with_noise():
+    clean = tracking.run(tiny_config(), seed=1)["metrics"]
+    assert clean["rmse_true_m"] == clean["rmse_m"]
+    noisy = tracking.run(tiny_config(**{"sensing.marker_noise_m": 0.005, "sensing.length_noise_m": 0.0005}),
+                         seed=1)["metrics"]
+    assert noisy["rmse_true_m"] != noisy["rmse_m"] and np.isfinite(noisy["rmse_true_m"])

@@ -43,9 +43,11 @@ TrackingLearner::TrackingLearner(Index n_sensors, Index n_task, const VectorRef&
       throw_argument_error("command_max", "entry " + std::to_string(i) + " must exceed command_min");
     }
   }
+  const Index n_in = n_sensors + (config_.feed_command ? command_min.size() : 0);
+  n_state_ = n_in;  // no reservoir: its input is the state
   if (config_.use_esn) {
     reservoir::EsnConfig e;
-    e.n_inputs = n_sensors;
+    e.n_inputs = n_in;
     e.n_units = config_.n_units;
     e.spectral_radius = config_.spectral_radius;
     e.input_scale = config_.input_scale;
@@ -64,7 +66,7 @@ TrackingLearner::TrackingLearner(Index n_sensors, Index n_task, const VectorRef&
     s.position = Vector::Zero(n_task_);
     s.command = Vector::Zero(n_commands());
   }
-  u_in_ = Vector::Zero(n_sensors);
+  u_in_ = Vector::Zero(n_in);
   x_buf_ = Vector::Zero(n_gp_inputs());
   u_buf_ = Vector::Zero(n_commands());
   mean_buf_ = Vector::Zero(n_commands());
@@ -96,13 +98,15 @@ void TrackingLearner::observe(const MatrixRef& sensors, const VectorRef& positio
   head_ = (head_ + 1) % ring_;
   filled_ = std::min(filled_ + 1, ring_);
   Step& now = at(0);
-  if (esn_) {
-    for (Index k = 0; k < sensors.rows(); ++k) {
-      u_in_ = (sensors.row(k).transpose() - sensor_mean_).cwiseQuotient(sensor_scale_);
-      esn_->step(u_in_);
-    }
-    now.state = esn_->state();
+  if (config_.feed_command) {  // the command executed during these readings, in [-1, 1]
+    u_in_.tail(n_commands()) =
+        (2.0 * (last_command_ - cmd_min_)).cwiseQuotient(cmd_max_ - cmd_min_) - Vector::Ones(n_commands());
   }
+  for (Index k = 0; k < sensors.rows(); ++k) {
+    u_in_.head(n_sensors_) = (sensors.row(k).transpose() - sensor_mean_).cwiseQuotient(sensor_scale_);
+    if (esn_) esn_->step(u_in_);
+  }
+  now.state = esn_ ? esn_->state() : u_in_;
   now.valid = position.allFinite();
   if (now.valid) now.position = position;
   now.has_command = false;

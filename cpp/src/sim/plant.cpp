@@ -40,8 +40,9 @@ Plant::Plant(const std::string& model, const PlantConfig& config)
 
 Plant::Plant(ModelFile file, const PlantConfig& config)
     : model_(load_mjcf(file.path)), description_(*model_, std::move(file.path)), data_(make_data(*model_)),
-      seed_(config.seed), rng_(config.seed) {
+      seed_(config.seed), rng_(config.seed), noise_(config.noise.value_or(description_.sensor_noise())) {
   const PlantDescription& desc = description_;
+  if (config.noise) validate(noise_, "noise");
   const double physics_dt = desc.physics_dt();
   const double control_dt = config.control_dt.value_or(desc.default_control_dt());
   const double dead_time = config.dead_time.value_or(desc.default_dead_time());

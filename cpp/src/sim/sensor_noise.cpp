@@ -1,6 +1,8 @@
 #include "myoctl/sim/sensor_noise.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "myoctl/core/errors.h"
 #include "myoctl/sim/custom_fields.h"
@@ -11,6 +13,19 @@ bool SensorNoise::exact() const {
   return joint_position_std == 0 && joint_position_step == 0 && joint_velocity_std == 0 &&
          joint_velocity_step == 0 && length_std == 0 && length_step == 0 && pressure_std == 0 &&
          pressure_step == 0 && marker_position_std == 0 && marker_rotation_std == 0;
+}
+
+void validate(const SensorNoise& n, const std::string& what) {
+  const std::pair<const char*, double> fields[] = {
+      {"joint_position_std", n.joint_position_std}, {"joint_position_step", n.joint_position_step},
+      {"joint_velocity_std", n.joint_velocity_std}, {"joint_velocity_step", n.joint_velocity_step},
+      {"length_std", n.length_std},                 {"length_step", n.length_step},
+      {"pressure_std", n.pressure_std},             {"pressure_step", n.pressure_step},
+      {"marker_position_std", n.marker_position_std}, {"marker_rotation_std", n.marker_rotation_std}};
+  for (const auto& [name, v] : fields) {
+    if (!std::isfinite(v)) throw_argument_error(what + "." + name, "must be finite, got " + std::to_string(v));
+    check_non_negative(what + "." + name, v);
+  }
 }
 
 SensorNoise sensor_noise_from_model(const mjModel& m) {

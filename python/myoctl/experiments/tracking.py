@@ -61,6 +61,11 @@ class SensingConfig(Config):
     camera_name: str = setting("floor_camera", doc="model camera that sees the hand's tag ('' = none)")
     image_width: int = setting(640, unit="px", range="[16, 4096]", doc="camera image width")
     image_height: int = setting(480, unit="px", range="[16, 4096]", doc="camera image height")
+    marker_noise_m: float = setting(0.0, unit="m", range="[0, 1]",
+                                    doc="hand marker noise, std per axis (0 and length_noise_m 0: the model's own "
+                                        "noise; the tracking arms have none, like the paper's simulation)")
+    length_noise_m: float = setting(0.0, unit="m", range="[0, 1]",
+                                    doc="muscle length noise, std (non-zero: replaces the model's noise settings)")
 
 
 @dataclass(frozen=True)
@@ -71,6 +76,7 @@ class LearnerConfig(Config):
     spectral_radius: float = setting(0.9, range="(0, 2]", doc="spectral radius of the reservoir weights")
     input_scale: float = setting(0.2, range="[0, 100]", doc="scale of the reservoir's input weights")
     sparsity: float = setting(0.1, range="(0, 1]", doc="fraction of non-zero reservoir weights")
+    feed_command: bool = setting(False, doc="feed the executed command back into the reservoir (the paper's §V-B)")
     max_models: int = setting(40, unit="models", range="[1, 10000]", doc="maximum number of local GPs")
     max_points: int = setting(200, unit="points", range="[1, 100000]",
                               doc="points per local GP (then Sherman-Morrison replacement)")
@@ -143,7 +149,8 @@ class TrackingConfig(Config):
     """The tracking experiment: plant, sensing, learner, babbling, trajectory, evaluation."""
 
     variant: str = setting("full", choices=VARIANTS,
-                           doc="full model or an ablation: no_esn, no_gp (ridge), random_babbling")
+                           doc="full model or an ablation: no_esn (the reservoir replaced by its input: the "
+                               "muscle lengths), no_gp (local linear models: ridge), random_babbling")
     plant: PlantConfig = field(default_factory=PlantConfig)
     sensing: SensingConfig = field(default_factory=SensingConfig)
     learner: LearnerConfig = field(default_factory=LearnerConfig)
@@ -228,9 +235,12 @@ def _trajectory(t: TrajectoryConfig, origin_xy: np.ndarray) -> np.ndarray:
 def load_plant(cfg: TrackingConfig, seed: int):
     """The plant, checked against the conventions tracking needs (docs/user_models.md);
     a broken convention raises ValueError saying which."""
-    p = cfg.plant
+    p, s = cfg.plant, cfg.sensing
+    noise = None
+    if s.marker_noise_m > 0 or s.length_noise_m > 0:
+        noise = sim.SensorNoise(marker_position_std=s.marker_noise_m, length_std=s.length_noise_m)
     try:
-        plant = sim.Plant(p.model, control_dt=p.control_dt / p.esn_substeps, seed=seed)
+        plant = sim.Plant(p.model, control_dt=p.control_dt / p.esn_substeps, seed=seed, noise=noise)
     except (ValueError, RuntimeError) as e:
         raise ValueError(f"plant.model: cannot load {p.model!r}: {e}") from None
     if plant.n_commands < 1:
@@ -284,6 +294,7 @@ def babbling_config(cfg: TrackingConfig, seed: int) -> control.GoalBabblingConfi
     lc.spectral_radius = L.spectral_radius
     lc.input_scale = L.input_scale
     lc.sparsity = L.sparsity
+    lc.feed_command = L.feed_command
     lc.esn_substeps = P.esn_substeps
     lc.max_models = L.max_models
     lc.max_points = L.max_points
@@ -448,7 +459,8 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
     delay = cfg.learner.delay
     laps = cfg.evaluation.laps
     film_from = (laps - cfg.evaluation.video_laps) * n
-    hand_xy = np.zeros((laps * n, 2))
+    hand_xy = np.zeros((laps * n, 2))  # as sensed (marker noise, camera)
+    true_xy = np.zeros((laps * n, 2))  # the simulator's exact hand
     target_xy = np.zeros((laps * n, 2))
     pos = advance(u)
     # The goal handed to the controller at step t; both protocols score the
@@ -461,6 +473,7 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
         ctrl_stage.append("track")
         pos = advance(u)
         hand_xy[t] = pos
+        true_xy[t] = plant.ground_truth().marker_positions[hand.index, :2]
         target_xy[t] = traj[(t + 1) % n]
         if filmer is not None and t >= film_from:
             filmer.frame()
@@ -468,7 +481,12 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
 
     ctrl_time = np.asarray(ctrl_time)
     metrics = score(hand_xy, traj, cfg.evaluation.protocol, cfg.evaluation.eval_laps, cfg.trajectory.semi_major)
+    exact = score(true_xy, traj, cfg.evaluation.protocol, cfg.evaluation.eval_laps, cfg.trajectory.semi_major)
     metrics.update({
+        # The same error against the simulator's exact hand (equal without
+        # sensor noise or a camera): what the arm really did.
+        "rmse_true_m": exact["rmse_m"],
+        "rmse_true_relative": exact["rmse_relative"],
         "n_local_gps": int(learner.n_models),
         "n_gp_points": int(learner.n_points),
         "n_learned": int(learner.n_learned),
@@ -491,7 +509,7 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
         "fit_wait_s": learner.fit_wait_seconds,
         "control_dt_s": cfg.plant.control_dt,
     }
-    traces = {"hand_xy": hand_xy, "target_xy": target_xy, "trajectory": traj, "goal_dist": np.asarray(goal_dist),
+    traces = {"hand_xy": hand_xy, "true_xy": true_xy, "target_xy": target_xy, "trajectory": traj, "goal_dist": np.asarray(goal_dist),
               "goal_start": np.asarray(goal_start, bool), "points_per_lap": n}
     return {"metrics": metrics, "timing": timing, "traces": traces}
 

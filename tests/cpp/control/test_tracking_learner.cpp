@@ -89,6 +89,55 @@ TEST(TrackingLearner, CommandsAreClampedAndFollowTheGPAroundTheOffset) {
   EXPECT_TRUE(L.command(Vector::Zero(2), Vector::Zero(3)).isApprox(Vector::Constant(3, 0.4)));
 }
 
+TEST(TrackingLearner, WithoutTheReservoirTheStateIsTheNormalisedLastReading) {
+  TrackingLearnerConfig c = small_config(1);
+  c.use_esn = false;
+  TrackingLearner l(3, 2, Vector::Zero(2), Vector::Ones(2), c);
+  EXPECT_EQ(l.n_gp_inputs(), 3 + 2);  // the muscle lengths and the displacement, not the displacement alone
+  Vector mean(3), scale(3);
+  mean << 1, 2, 3;
+  scale << 2, 2, 4;
+  l.set_sensor_normalisation(mean, scale);
+  Matrix s(2, 3);
+  s << 9, 9, 9, 3, 4, 7;  // only the last reading counts
+  l.observe(s, Vector::Zero(2));
+  l.record_command(Vector::Zero(2));
+  l.observe(s, Vector::Constant(2, 0.1));
+  Vector x(5), u(2);
+  ASSERT_TRUE(l.learning_pair(x, u));
+  EXPECT_DOUBLE_EQ(x[0], 1.0);
+  EXPECT_DOUBLE_EQ(x[1], 1.0);
+  EXPECT_DOUBLE_EQ(x[2], 1.0);
+  EXPECT_DOUBLE_EQ(x[3], 0.1);
+}
+
+TEST(TrackingLearner, FedBackCommandEntersTheReservoir) {
+  for (bool feed : {false, true}) {
+    TrackingLearnerConfig c = small_config(1);
+    c.feed_command = feed;
+    TrackingLearner a(3, 2, Vector::Zero(2), Vector::Ones(2), c), b(3, 2, Vector::Zero(2), Vector::Ones(2), c);
+    EXPECT_EQ(a.n_reservoir_inputs(), feed ? 5 : 3);
+    a.observe(readings(0.2), Vector::Zero(2));
+    b.observe(readings(0.2), Vector::Zero(2));
+    a.record_command(Vector::Zero(2));
+    b.record_command(Vector::Ones(2));  // only the commands differ
+    a.observe(readings(0.2), Vector::Zero(2));
+    b.observe(readings(0.2), Vector::Zero(2));
+    Vector xa(a.n_gp_inputs()), xb(b.n_gp_inputs()), u(2);
+    a.record_command(Vector::Zero(2));
+    b.record_command(Vector::Zero(2));
+    a.observe(readings(0.2), Vector::Zero(2));
+    b.observe(readings(0.2), Vector::Zero(2));
+    ASSERT_TRUE(a.learning_pair(xa, u));
+    ASSERT_TRUE(b.learning_pair(xb, u));
+    if (feed) {
+      EXPECT_GT((xa - xb).norm(), 1e-3);
+    } else {
+      EXPECT_EQ(xa, xb);
+    }
+  }
+}
+
 TEST(GoalBabbling, SameSeedSameCommandsAndStagesInOrder) {
   GoalBabblingConfig c;
   c.learner = small_config(1);

@@ -14,9 +14,13 @@
 // goal - pos is clipped to `max_displacement` so the model is asked for what
 // a command can do in `delay` steps, not for the whole way to a far goal.
 //
-// Ablations (the paper's Fig. 4): use_esn = false drops r (x = displacement
-// only); kernel = kLinear makes each local model Bayesian linear (ridge)
-// regression.
+// The reservoir's input u_t is the normalised muscle lengths and, with
+// feed_command, the command being executed normalised to [-1, 1] by its range
+// (the paper's §V-B: the command fed back into the reservoir).
+//
+// Ablations (the paper's Fig. 4): use_esn = false replaces the reservoir by
+// its own input (r_t = u_t of the last reading: the instantaneous sensors);
+// kernel = kLinear makes each local model Bayesian linear (ridge) regression.
 //
 // The muscle-length inputs of the reservoir are normalised by a mean and
 // scale fixed with set_sensor_normalisation() (the experiment takes them from
@@ -43,7 +47,8 @@ enum class InverseKernel { kSE, kLinear };
 
 struct TrackingLearnerConfig {
   // --- reservoir (tracking paper Eq. 1) ---
-  bool use_esn = true;           // false: the "no ESN" ablation
+  bool use_esn = true;           // false: the "no ESN" ablation (the reservoir's input instead of its state)
+  bool feed_command = false;     // the executed command is part of the reservoir input (paper §V-B)
   Index n_units = 100;           // reservoir units, >= 1
   double spectral_radius = 0.9;  // > 0
   double input_scale = 1.0;      // >= 0
@@ -78,7 +83,10 @@ class TrackingLearner {
   Index n_sensors() const { return n_sensors_; }
   Index n_task() const { return n_task_; }
   Index n_commands() const { return cmd_min_.size(); }
-  // Dimension of the GP inputs: n_units (if use_esn) + n_task.
+  // Dimension of the reservoir input: n_sensors (+ n_commands with feed_command).
+  Index n_reservoir_inputs() const { return u_in_.size(); }
+  // Dimension of the GP inputs: the state (n_units with the reservoir, else
+  // n_reservoir_inputs()) + n_task.
   Index n_gp_inputs() const { return n_state_ + n_task_; }
   const TrackingLearnerConfig& config() const { return config_; }
 

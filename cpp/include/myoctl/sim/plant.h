@@ -57,6 +57,9 @@ struct PlantConfig {
   std::optional<double> dead_time;
   // Seed for every random choice of the plant (the sensor noise).
   std::uint64_t seed = 0;
+  // Sensor noise and quantisation replacing the model's (every field >= 0,
+  // finite); nullopt: the model's noise:* / quant:* numerics.
+  std::optional<SensorNoise> noise;
 };
 
 // What the sensors report at the end of a control period: noisy and
@@ -133,7 +136,8 @@ class Plant {
   const std::vector<std::string>& joint_names() const { return description_.joint_names(); }
   const std::vector<std::string>& camera_names() const { return description_.camera_names(); }
   const std::string& model_path() const { return description_.model_path(); }
-  const SensorNoise& sensor_noise() const { return description_.sensor_noise(); }
+  // The noise the sensors read with: the config's, else the model's.
+  const SensorNoise& sensor_noise() const { return noise_; }
   Index n_markers() const { return description_.n_markers(); }
   Index n_joints() const { return description_.n_joints(); }
 
@@ -243,6 +247,7 @@ class Plant {
   UniqueMjData scratch_;  // for mj_setConst after a payload change (only with a payload)
   std::uint64_t seed_ = 0;
   Rng rng_;
+  SensorNoise noise_;  // what the sensors read with (config or model)
   int steps_per_control_ = 1;
   int dead_time_steps_ = 0;
   Vector command_;  // (n_commands) the validated command of the present step

@@ -15,6 +15,8 @@
 //                                                the marker's orientation
 #pragma once
 
+#include <string>
+
 #include <mujoco/mujoco.h>
 
 #include "myoctl/core/rng.h"
@@ -37,6 +39,10 @@ struct SensorNoise {
   // True when every channel is exact (no noise, no quantisation).
   bool exact() const;
 };
+
+// Throws std::invalid_argument naming `what`.field when a field is negative
+// or not finite.
+void validate(const SensorNoise& noise, const std::string& what);
 
 // The model's numerics above; a negative or non-finite value raises
 // std::invalid_argument naming the numeric.

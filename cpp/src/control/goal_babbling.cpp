@@ -122,9 +122,10 @@ GoalBabbling::FitJob GoalBabbling::prepare_fit() {
   // state look unlike all stored ones (fitted ARD scales on a few hundred
   // random samples overfit this way), and the GPs would fall back to their
   // prior instead of generalising.
-  if (config_.learner.kernel == InverseKernel::kSE && learner_.config().use_esn) {
+  if (learner_.config().use_esn) {
     fs.lower.segment(1, learner_.n_gp_inputs() - nt).setConstant(config_.esn_min_lengthscale);
   }
+  if (config_.learner.kernel == InverseKernel::kLinear) job.ridge_from = &learner_;
   return job;
 }
 
@@ -132,9 +133,26 @@ GoalBabbling::FitDone GoalBabbling::run_fit(FitJob job) {
   const auto t0 = std::chrono::steady_clock::now();
   FitDone done;
   done.fit = gp::fit_hyperparameters(job.X, job.U, *job.initial, job.settings);
+  if (job.ridge_from != nullptr) {  // the "no GP" ablation: ridge models, the SE fit's locality
+    const std::unique_ptr<gp::Kernel> ridge = job.ridge_from->ridge_kernel(*done.fit.kernel);
+    done.fit = gp::fit_hyperparameters(job.X, job.U, *ridge, ridge_settings(*ridge, job.settings));
+  }
   done.gps = TrackingLearner::make_gp_set(job.learner, job.n_inputs, job.n_outputs, *done.fit.kernel);
   done.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return done;
+}
+
+gp::HyperparameterFitSettings GoalBabbling::ridge_settings(const gp::Kernel& ridge,
+                                                           const gp::HyperparameterFitSettings& se) {
+  gp::HyperparameterFitSettings rs = se;
+  const Vector p = ridge.params();  // [s, b, locality..., noise]
+  const Index P = p.size();
+  rs.lower = Vector::Constant(P, 1e-8);
+  rs.upper = Vector::Constant(P, 1e8);
+  rs.lower.segment(2, P - 3) = p.segment(2, P - 3);  // the locality is held
+  rs.upper.segment(2, P - 3) = p.segment(2, P - 3);
+  rs.lower[P - 1] = se.lower[se.lower.size() - 1];
+  return rs;
 }
 
 void GoalBabbling::configure(FitDone done, const Vector& offset) {

@@ -1,12 +1,13 @@
 #include "myoctl/control/tracking_learner.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "myoctl/core/errors.h"
-#include "myoctl/gp/linear_kernel.h"
+#include "myoctl/gp/ridge_kernel.h"
 #include "myoctl/gp/se_kernel.h"
 
 namespace myoctl::control {
@@ -170,13 +171,23 @@ const Vector& TrackingLearner::record_command(const VectorRef& u) {
 
 std::unique_ptr<gp::Kernel> TrackingLearner::initial_kernel(double displacement_scale) const {
   check_positive("displacement_scale", displacement_scale);
-  if (config_.kernel == InverseKernel::kLinear) return std::make_unique<gp::LinearKernel>(1.0, 0.01);
   // Reservoir states live in [-1, 1]^n: two configurations differ in every
   // unit, so the start lengthscale grows with sqrt(n_units).
   Vector ls = Vector::Constant(n_gp_inputs(), 0.5 * std::sqrt(static_cast<double>(std::max<Index>(n_state_, 1))));
   ls.tail(n_task_).setConstant(displacement_scale);
   const double range = (cmd_max_ - cmd_min_).maxCoeff();
   return std::make_unique<gp::SEKernel>(ls, 0.25 * range * range, 0.01 * range * range);
+}
+
+std::unique_ptr<gp::Kernel> TrackingLearner::ridge_kernel(const gp::Kernel& locality) const {
+  const auto* se = dynamic_cast<const gp::SEKernel*>(&locality);
+  if (se == nullptr || se->n_inputs() != n_gp_inputs()) {
+    throw_argument_error("locality", "must be an SEKernel on the " + std::to_string(n_gp_inputs()) + " GP inputs");
+  }
+  const double range = (cmd_max_ - cmd_min_).maxCoeff();
+  const double var = 0.25 * range * range;
+  return std::make_unique<gp::RidgeKernel>(var / static_cast<double>(n_gp_inputs()), var, se->lengthscales(),
+                                           std::max(se->noise_var(), 1e-6 * var));
 }
 
 std::unique_ptr<gp::LocalGPSet> TrackingLearner::make_gp_set(const TrackingLearnerConfig& config, Index n_inputs,

@@ -5,6 +5,7 @@
 #include "myoctl/core/archive.h"
 #include "myoctl/core/errors.h"
 #include "myoctl/gp/linear_kernel.h"
+#include "myoctl/gp/ridge_kernel.h"
 #include "myoctl/gp/se_kernel.h"
 
 namespace myoctl::gp {
@@ -64,6 +65,10 @@ std::unique_ptr<Kernel> load_kernel(const ArchiveReader& r, const std::string& p
     if (type == "LinearKernel") {
       if (p.size() != 2) throw FormatError("kernel '" + prefix + "': inconsistent LinearKernel entries");
       return std::make_unique<LinearKernel>(p[0], p[1]);
+    }
+    if (type == "RidgeKernel") {
+      if (d < 1 || p.size() != d + 3) throw FormatError("kernel '" + prefix + "': inconsistent RidgeKernel entries");
+      return std::make_unique<RidgeKernel>(p[0], p[1], p.segment(2, d), p[d + 2]);
     }
   } catch (const std::invalid_argument& e) {
     throw FormatError("kernel '" + prefix + "': invalid hyperparameters (" + e.what() + ")");

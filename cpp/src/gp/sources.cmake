@@ -8,6 +8,7 @@ set(MYOCTL_GP_SOURCES
   src/gp/linear_kernel.cpp
   src/gp/local_gp_set.cpp
   src/gp/packed_triangle.cpp
+  src/gp/ridge_kernel.cpp
   src/gp/se_kernel.cpp
   src/gp/ssgpr.cpp
   src/gp/subset_selection.cpp

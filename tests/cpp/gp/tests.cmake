@@ -5,6 +5,7 @@ list(APPEND MYOCTL_CPP_TESTS
   cpp/gp/test_incremental_gp.cpp
   cpp/gp/test_lbfgs.cpp
   cpp/gp/test_linear_kernel.cpp
+  cpp/gp/test_ridge_kernel.cpp
   cpp/gp/test_local_gp_set.cpp
   cpp/gp/test_packed_triangle.cpp
   cpp/gp/test_se_kernel.cpp

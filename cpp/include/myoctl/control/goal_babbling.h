@@ -118,6 +118,9 @@ class GoalBabbling {
     Vector offset;
     TrackingLearnerConfig learner;
     Index n_inputs = 0, n_outputs = 0;
+    // kLinear: after the SE fit (the locality), the ridge kernel it starts
+    // from is fitted with the locality held (see RidgeKernel).
+    const TrackingLearner* ridge_from = nullptr;  // only its const, thread-safe ridge_kernel()
   };
   struct FitDone {
     gp::HyperparameterFit fit;
@@ -126,6 +129,7 @@ class GoalBabbling {
   };
   FitJob prepare_fit();
   static FitDone run_fit(FitJob job);
+  static gp::HyperparameterFitSettings ridge_settings(const gp::Kernel& ridge, const gp::HyperparameterFitSettings& se);
   void configure(FitDone done, const Vector& offset);
 
   GoalBabblingConfig config_;

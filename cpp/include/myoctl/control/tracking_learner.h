@@ -56,7 +56,7 @@ struct TrackingLearnerConfig {
   double leak_rate = 1.0;        // in (0, 1]
   int esn_substeps = 2;          // reservoir updates per control step (esn_dt = control_dt / substeps), >= 1
   // --- local GPs (Nguyen-Tuong) ---
-  InverseKernel kernel = InverseKernel::kSE;  // kLinear: the "no GP" (ridge) ablation
+  InverseKernel kernel = InverseKernel::kSE;  // kLinear: the "no GP" ablation (local ridge with a bias, SE locality)
   Index max_models = 50;          // >= 1
   Index max_points = 300;         // per local model, >= 1 (then Sherman–Morrison replacement)
   double min_closeness = 0.4;     // in [0, 1]
@@ -141,9 +141,15 @@ class TrackingLearner {
   // Sets max_displacement (task units, > 0).
   void set_max_displacement(double value);
   bool gp_configured() const { return gps_ != nullptr; }
-  // The default kernel before fitting: unit lengthscales for the reservoir
+  // The SE kernel the fit starts from: lengthscales 0.5 sqrt(n_state) for the
   // state, `displacement_scale` for the displacement inputs (task units, > 0).
+  // For kLinear it is the start of the locality fit (below).
   std::unique_ptr<gp::Kernel> initial_kernel(double displacement_scale) const;
+  // kLinear: the ridge kernel (bias included) whose locality is `locality`'s
+  // lengthscales (a fitted SE kernel of this learner), so its local models
+  // are allocated and blended as the full model's are; start values of the
+  // scale and bias from the command range and input dimension.
+  std::unique_ptr<gp::Kernel> ridge_kernel(const gp::Kernel& locality) const;
   const gp::LocalGPSet& gps() const;
 
   // Clears the reservoir state and the history (not the GPs).

@@ -81,8 +81,9 @@ class Kernel {
 
   // Kernel similarity in [-1, 1]: k(x, z)/sqrt(k(x, x) k(z, z)) (1 for x = z;
   // for the SE kernel exp(-r²/2) with r the lengthscale-scaled distance).
-  // 0 if either self-covariance is 0.
-  double closeness(const VectorRef& x, const VectorRef& z) const;
+  // 0 if either self-covariance is 0. A kernel may define its own (the ridge
+  // kernel's is the SE form): LocalGPSet allocates and blends by it.
+  virtual double closeness(const VectorRef& x, const VectorRef& z) const;
 
   // Writes the kernel under keys "<prefix>type", "<prefix>params",
   // "<prefix>n_inputs"; load_kernel() reads them back exactly.

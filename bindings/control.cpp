@@ -92,6 +92,9 @@ void bind_control(py::module_& m) {
                              "wall time of the hyperparameter fit on its thread, s (NaN before)")
       .def_property_readonly("fit_wait_seconds", &GoalBabbling::fit_wait_seconds,
                              "time the swap step waited for an unfinished fit, s (NaN before the swap)")
+      .def_property_readonly("state", [](const GoalBabbling& g) { return Vector(g.learner().state()); },
+                             "the learner's state after the last step: the reservoir's (n_units,), or without it "
+                             "its input (a copy)")
       .def_property_readonly("n_models", [](const GoalBabbling& g) {
         return g.learner().gp_configured() ? g.learner().gps().n_models() : Index{0};
       }, "local GPs opened so far")

@@ -162,3 +162,18 @@ def test_error_against_the_exact_hand_is_reported_and_differs_only_with_noise():
     noisy = tracking.run(tiny_config(**{"sensing.marker_noise_m": 0.005, "sensing.length_noise_m": 0.0005}),
                          seed=1)["metrics"]
     assert noisy["rmse_true_m"] != noisy["rmse_m"] and np.isfinite(noisy["rmse_true_m"])
+
+
+def test_reservoir_correlation_finds_what_the_state_holds():
+    rng = np.random.default_rng(0)
+    dt, T = 0.04, 400
+    t = np.arange(T) * dt
+    pos = np.stack([np.sin(t), np.cos(1.3 * t)], axis=1)
+    vel = np.gradient(pos, dt, axis=0)
+    joints = np.stack([pos, vel], axis=1)  # (T, 2, n_joints)
+    holds_position = np.hstack([pos, rng.normal(size=(T, 5))])
+    rc = tracking.reservoir_correlation(holds_position, joints, dt)
+    assert rc["position"] > 0.999
+    unrelated = rng.normal(size=(T, 7))
+    assert abs(tracking.reservoir_correlation(unrelated, joints, dt)["velocity"]) < 0.3
+    assert tracking.reservoir_correlation(unrelated[:10], joints[:10], dt) == {}

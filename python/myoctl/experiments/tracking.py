@@ -459,6 +459,8 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
     delay = cfg.learner.delay
     laps = cfg.evaluation.laps
     film_from = (laps - cfg.evaluation.video_laps) * n
+    states = np.zeros((laps * n, len(learner.state)))  # the learner's state each tracking step
+    joints = np.zeros((laps * n, 2, plant.n_joints))  # exact joint positions and velocities
     hand_xy = np.zeros((laps * n, 2))  # as sensed (marker noise, camera)
     true_xy = np.zeros((laps * n, 2))  # the simulator's exact hand
     target_xy = np.zeros((laps * n, 2))
@@ -473,7 +475,10 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
         ctrl_stage.append("track")
         pos = advance(u)
         hand_xy[t] = pos
-        true_xy[t] = plant.ground_truth().marker_positions[hand.index, :2]
+        truth = plant.ground_truth()
+        true_xy[t] = truth.marker_positions[hand.index, :2]
+        states[t] = learner.state
+        joints[t, 0], joints[t, 1] = truth.joint_positions, truth.joint_velocities
         target_xy[t] = traj[(t + 1) % n]
         if filmer is not None and t >= film_from:
             filmer.frame()
@@ -492,6 +497,8 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
         "n_learned": int(learner.n_learned),
         "fit_log_marginal_likelihood": learner.fit_log_marginal_likelihood,
         "babbling_closest_approach_m": _closest_approach_summary(goal_dist, goal_start),
+        "reservoir_correlation": reservoir_correlation(states, joints, cfg.plant.control_dt)
+        if cfg.variant != "no_esn" else {},
     })
     timing = {
         "stage_s": stage_time,
@@ -558,6 +565,38 @@ def score(hand_xy: np.ndarray, traj: np.ndarray, protocol: str, eval_laps: int, 
         "reference_one_step_late_relative": late / normaliser_m,
         "missing_fraction": float(np.mean(~np.isfinite(err))),
     }
+
+
+def reservoir_correlation(states: np.ndarray, joints: np.ndarray, dt: float, ridge: float = 1e-3) -> dict:
+    """How much of the arm's joint state the reservoir holds (the paper's §IV-C).
+
+    For each joint's position, velocity and acceleration (finite difference of
+    the velocity), a ridge readout from the reservoir states is fitted on the
+    first half of the tracking steps; ρ is the correlation of its prediction
+    with the true quantity on the second half. Returns the mean ρ over joints
+    per quantity (our reading of the paper's analysis: it names the quantities,
+    not the estimator).
+    """
+    T = len(states)
+    if T < 20 or states.shape[1] == 0:
+        return {}
+    pos, vel = joints[:, 0], joints[:, 1]
+    acc = np.gradient(vel, dt, axis=0)
+    half = T // 2
+    A = np.hstack([states, np.ones((T, 1))])
+    gram = A[:half].T @ A[:half] + ridge * half * np.eye(A.shape[1])
+    out = {}
+    for name, q in (("position", pos), ("velocity", vel), ("acceleration", acc)):
+        rhos = []
+        for j in range(q.shape[1]):
+            y = q[:, j]
+            if np.std(y[half:]) == 0:
+                continue
+            w = np.linalg.solve(gram, A[:half].T @ y[:half])
+            pred = A[half:] @ w
+            rhos.append(float(np.corrcoef(pred, y[half:])[0, 1]) if np.std(pred) > 0 else 0.0)
+        out[name] = float(np.mean(rhos)) if rhos else float("nan")
+    return out
 
 
 def _closest_approaches(goal_dist, goal_start) -> tuple[np.ndarray, np.ndarray]:
@@ -651,6 +690,23 @@ def figures(cfg: TrackingConfig, r: dict, out_dir: str) -> list[str]:
     fig.savefig(os.path.join(out_dir, "learning_curve.png"), dpi=120)
     plt.close(fig)
     names.append("learning_curve.png")
+    rc = m.get("reservoir_correlation") or {}
+    if rc:
+        fig, ax = plt.subplots(figsize=(5, 3.4))
+        keys = list(rc)
+        ax.bar(np.arange(len(keys)) - 0.2, [rc[k] for k in keys], width=0.4, label="ours (held-out half)")
+        ax.bar(np.arange(len(keys)) + 0.2, [PAPER_RESERVOIR_CORRELATION[k] for k in keys], width=0.4,
+               color="0.7", label="paper (approx.)")
+        ax.set_xticks(range(len(keys)))
+        ax.set_xticklabels([f"joint {k}" for k in keys])
+        ax.set_ylabel("correlation ρ")
+        ax.set_ylim(0, 1.05)
+        ax.set_title("what the reservoir holds of the arm's state", fontsize=10)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out_dir, "reservoir_correlation.png"), dpi=120)
+        plt.close(fig)
+        names.append("reservoir_correlation.png")
     return names
 
 
@@ -691,13 +747,26 @@ def _rmse_claims(key: str, arm: str, model: str, paper: float) -> tuple:
     )
 
 
+# §IV-C: correlation of the reservoir states with the joint positions,
+# velocities and accelerations (≈ 0.9 / 0.3 / 0.2; our reading of the order).
+PAPER_RESERVOIR_CORRELATION = {"position": 0.9, "velocity": 0.3, "acceleration": 0.2}
+_RESERVOIR_NOTE = ("ρ of a ridge readout from the reservoir states to each joint quantity, fitted on the first half "
+                   "of the tracking steps and scored on the second, mean over joints; the paper names the "
+                   "quantities, not the estimator, and its three values are read as position / velocity / "
+                   "acceleration")
+
 CLAIMS = (_rmse_claims("sim1", "Sim1 (2-DOF arm, 4 muscles)", "arm2_muscle4", 0.15)
           + _rmse_claims("sim2", "Sim2 (6-DOF arm, 12 muscles)", "arm6_muscle12", 0.3)
           + tuple(Claim(f"sim2_beats_{v}", f"the full model tracks better than the {v.replace('_', ' ')} ablation",
                         "better (no test stated)", "rmse_relative", "<", 0.01,
                         where={"plant.model": "arm6_muscle12", "evaluation.protocol": "paper"},
                         kind="beats", cell={"variant": v}, protocol=_BEATS_NOTE, unit="relative")
-                  for v in VARIANTS[1:]))
+                  for v in VARIANTS[1:])
+          + tuple(Claim(f"sim1_reservoir_{k}", f"Sim1: the reservoir state correlates with the joint {k}s",
+                        f"ρ ≈ {v:g}", f"reservoir_correlation.{k}", ">=", v,
+                        where={"plant.model": "arm2_muscle4", "variant": "full", "evaluation.protocol": "paper"},
+                        protocol=_RESERVOIR_NOTE)
+                  for k, v in PAPER_RESERVOIR_CORRELATION.items()))
 
 
 EXPERIMENT = Experiment(

@@ -152,6 +152,10 @@ class TrackingLearner {
   std::unique_ptr<gp::Kernel> ridge_kernel(const gp::Kernel& locality) const;
   const gp::LocalGPSet& gps() const;
 
+  // The state after the last observe(): the reservoir's (dim n_units) or,
+  // without it, its input (dim n_reservoir_inputs()).
+  const Vector& state() const { return at(0).state; }
+
   // Clears the reservoir state and the history (not the GPs).
   void reset_state();
 

@@ -163,8 +163,15 @@ def evaluate_claims(entries: list[dict]) -> list[dict]:
                             continue
                         found = True
                         seeds = sorted(d["seed"] for d in g["docs"])
+                        note = ""
+                        if claim.also:
+                            key, unit, scale = claim.also
+                            am, asd, an = _stats([_lookup(d["metrics"], key) for d in g["docs"]])
+                            if an:
+                                note = (f"{scale * am:.3g} {unit}" if an == 1 else
+                                        f"{scale * am:.3g} ± {scale * asd:.2g} {unit}")
                         rows.append(_claim_row(spec, claim, _provenance(spec, g), e["dir"], m, sd, n, seeds,
-                                               holds(m, claim.relation, claim.threshold), ""))
+                                               holds(m, claim.relation, claim.threshold), note))
                 elif e["kind"] == "sweep":
                     found |= _beats_rows(spec, claim, e, rows)
             if not found:
@@ -221,9 +228,10 @@ def _ours(row: dict) -> str:
             f"{len(seeds)} seeds")
     if row["kind"] == "beats":
         return f"{row['note']} ({span})"
+    also = f"; {row['note']}" if row["note"] else ""
     if row["n"] == 1:
-        return f"{row['mean']:.4g} ({span})"
-    return f"{row['mean']:.4g} ± {row['sd']:.2g} ({span}, mean ± sd)"
+        return f"{row['mean']:.4g}{also} ({span})"
+    return f"{row['mean']:.4g} ± {row['sd']:.2g}{also} ({span}, mean ± sd)"
 
 
 def _held(row: dict) -> str:
@@ -245,8 +253,13 @@ def _headline(entry: dict) -> str:
         return entry["doc"].get("summary", "")
     parts = []
     for g in _groups(entry):
-        m, sd, n = _stats([_lookup(d["metrics"], metric) for d in g["docs"]])
-        parts.append(f"{cell_label(g['cell'])}: {metric} {m:.4g} ± {sd:.2g} (n={n})")
+        bits = []
+        for key in (metric,) + tuple(k for k in spec.table_metrics if k != metric):
+            m, sd, n = _stats([_lookup(d["metrics"], key) for d in g["docs"]])
+            if n:
+                bits.append(f"{key} {m:.4g} ± {sd:.2g}")
+        seeds = sorted(d["seed"] for d in g["docs"])
+        parts.append(f"{cell_label(g['cell'])}: {', '.join(bits)} (n={len(seeds)})")
     return "; ".join(parts)
 
 

@@ -50,6 +50,9 @@ class Claim:
     cell: Mapping[str, Any] = field(default_factory=dict)  # "beats": the cell the reference must beat
     protocol: str = ""        # how our protocol or measure differs from the paper's
     unit: str = ""            # unit of our metric
+    # A second metric shown beside ours (e.g. the RMSE in mm beside the relative one):
+    # (dotted metric key, unit, scale applied before printing).
+    also: tuple = ()
 
     def __post_init__(self):
         if self.kind not in ("value", "beats"):
@@ -86,6 +89,7 @@ class Experiment:
     quick: Optional[Callable[[Config], Config]] = None
     summary: Optional[Callable[[Config, dict], str]] = None
     headline_metric: str = ""
+    table_metrics: tuple[str, ...] = ()  # shown beside the headline in report tables
     claims: tuple[Claim, ...] = ()
     flags: tuple[Flag, ...] = ()
     # Lines a trivial controller reaches, drawn beside a metric in sweep figures:

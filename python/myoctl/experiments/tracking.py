@@ -192,21 +192,22 @@ REAL = with_overrides(SIM2, {  # preset "pam17"
 # The paper's own parameters (its Table I: learn steps, step time, reservoir
 # update period, units, spectral radius, maximum local GPs, points per GP,
 # minimum closeness, delay, hyperparameter points) on our arms; every other
-# setting is ours, as in the preset it derives from.
+# setting is ours, as in the preset it derives from. Their larger fits (400-800
+# points on 200 inputs take 10-40 s here) get a fit window to match (40-48 s).
 PAPER_SIM1 = with_overrides(SIM1, {
     "plant.control_dt": 0.06, "plant.esn_substeps": 2, "learner.n_units": 200, "learner.spectral_radius": 0.7,
     "learner.max_models": 5, "learner.max_points": 800, "learner.min_closeness": 0.7, "learner.delay": 1,
-    "babbling.learn_steps": 16000, "babbling.opt_obs": 800,
+    "babbling.learn_steps": 16000, "babbling.opt_obs": 800, "babbling.fit_window_steps": 800,
 })
 PAPER_SIM2 = with_overrides(SIM2, {
     "plant.control_dt": 0.06, "plant.esn_substeps": 2, "learner.n_units": 180, "learner.spectral_radius": 0.6,
     "learner.max_models": 25, "learner.max_points": 1500, "learner.min_closeness": 0.3, "learner.delay": 2,
-    "babbling.learn_steps": 30000, "babbling.opt_obs": 600,
+    "babbling.learn_steps": 30000, "babbling.opt_obs": 600, "babbling.fit_window_steps": 800,
 })
 PAPER_PAM17 = with_overrides(REAL, {
     "plant.control_dt": 0.1, "plant.esn_substeps": 2, "learner.n_units": 200, "learner.spectral_radius": 0.7,
     "learner.max_models": 10, "learner.max_points": 1100, "learner.min_closeness": 0.35, "learner.delay": 6,
-    "babbling.learn_steps": 20000, "babbling.opt_obs": 400,
+    "babbling.learn_steps": 20000, "babbling.opt_obs": 400, "babbling.fit_window_steps": 400,
 })
 # "pam17", not "real": a simulated arm like the paper's real one (17 PAMs), not hardware.
 PRESETS = {"sim1": SIM1, "sim2": SIM2, "pam17": REAL,
@@ -740,10 +741,10 @@ def _rmse_claims(key: str, arm: str, model: str, paper: float) -> tuple:
     return (
         Claim(f"{key}_rmse", f"{arm}: tracking RMSE {paper:g}", f"{paper:g} (no unit stated)", "rmse_relative",
               "<=", paper, where=dict(where, **{"evaluation.protocol": "paper"}), protocol=_PAPER_NOTE,
-              unit="relative"),
+              unit="relative", also=("rmse_m", "mm", 1e3)),
         Claim(f"{key}_rmse_ours", f"{arm}: tracking RMSE {paper:g} — our protocol", f"{paper:g} (no unit stated)",
               "rmse_relative", "<=", paper, where=dict(where, **{"evaluation.protocol": "ours"}),
-              protocol=_OURS_NOTE, unit="relative"),
+              protocol=_OURS_NOTE, unit="relative", also=("rmse_m", "mm", 1e3)),
     )
 
 
@@ -780,6 +781,7 @@ EXPERIMENT = Experiment(
     quick=quick,
     summary=summary,
     headline_metric="rmse_relative",
+    table_metrics=("rmse_m", "reference_still_centre_relative", "reference_one_step_late_relative"),
     claims=CLAIMS,
     reference_lines={"rmse_relative": (("hand still at the centre", "reference_still_centre_relative"),
                                        ("hand on the path, one step late", "reference_one_step_late_relative")),

@@ -7,8 +7,10 @@
 namespace myoctl::control {
 
 ExplorationNoise::ExplorationNoise(Index n_commands, const ExplorationNoiseConfig& config, std::uint64_t seed)
-    : config_(config), rng_(seed), noise_(Vector::Zero(n_commands)), age_(config.hold_steps) {
+    : config_(config), rng_(seed), age_(config.hold_steps) {
   check_at_least("n_commands", n_commands, 1);
+  noise_ = Vector::Zero(n_commands);
+  order_.resize(static_cast<std::size_t>(n_commands));
   check_non_negative("stddev", config.stddev);
   check_at_least("hold_steps", config.hold_steps, 1);
   if (!(config.fraction > 0.0 && config.fraction <= 1.0)) {
@@ -23,8 +25,8 @@ const Vector& ExplorationNoise::next() {
     const Index k = std::max<Index>(1, static_cast<Index>(std::lround(config_.fraction * static_cast<double>(n))));
     noise_.setZero();
     // The first k entries of a random permutation are perturbed.
-    const auto order = rng_.permutation(n);
-    for (Index i = 0; i < k; ++i) noise_[order[static_cast<std::size_t>(i)]] = rng_.normal(0.0, config_.stddev);
+    rng_.permutation_into(order_);
+    for (Index i = 0; i < k; ++i) noise_[order_[static_cast<std::size_t>(i)]] = rng_.normal(0.0, config_.stddev);
   }
   ++age_;
   return noise_;

@@ -51,13 +51,19 @@ Vector Rng::uniform_vector(Index n, double lo, double hi) {
 }
 
 std::vector<Index> Rng::permutation(Index n) {
+  check_at_least("n", n, 0);
   std::vector<Index> p(static_cast<std::size_t>(n));
-  for (Index i = 0; i < n; ++i) p[static_cast<std::size_t>(i)] = i;
+  permutation_into(p);
+  return p;
+}
+
+void Rng::permutation_into(std::vector<Index>& out) {
+  const auto n = static_cast<Index>(out.size());
+  for (Index i = 0; i < n; ++i) out[static_cast<std::size_t>(i)] = i;
   for (Index i = n - 1; i > 0; --i) {
     const auto j = static_cast<Index>(integer(static_cast<std::uint64_t>(i + 1)));
-    std::swap(p[static_cast<std::size_t>(i)], p[static_cast<std::size_t>(j)]);
+    std::swap(out[static_cast<std::size_t>(i)], out[static_cast<std::size_t>(j)]);
   }
-  return p;
 }
 
 }  // namespace myoctl

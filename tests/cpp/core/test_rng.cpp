@@ -45,6 +45,33 @@ TEST(Rng, IntegerIsUnbiasedAndPermutationIsAPermutation) {
   std::sort(p.begin(), p.end());
   for (Index i = 0; i < 100; ++i) EXPECT_EQ(p[static_cast<std::size_t>(i)], i);
   EXPECT_THROW(r.integer(0), std::invalid_argument);
+  EXPECT_THROW(r.permutation(-1), std::invalid_argument);
+}
+
+TEST(Rng, PermutationSequenceIsUnchangedFromRelease01) {
+  // Two consecutive permutations of 13 drawn by myoctl 0.1 (before
+  // permutation_into existed): the tracking experiment's published numbers
+  // depend on this exact sequence.
+  Rng r(7);
+  EXPECT_EQ(r.permutation(13), (std::vector<Index>{3, 2, 5, 10, 1, 8, 0, 4, 7, 11, 9, 6, 12}));
+  EXPECT_EQ(r.permutation(13), (std::vector<Index>{12, 9, 7, 0, 4, 2, 10, 1, 8, 5, 11, 6, 3}));
+  Rng big(12345678901234567ULL);
+  EXPECT_EQ(big.permutation(5), (std::vector<Index>{4, 0, 2, 3, 1}));
+}
+
+TEST(Rng, PermutationIntoDrawsWhatPermutationDrawsAndOverwritesItsBuffer) {
+  for (std::uint64_t seed : {0ULL, 7ULL, 99ULL, 12345678901234567ULL}) {
+    for (Index n : {0, 1, 2, 5, 13, 64}) {
+      Rng a(seed), b(seed);
+      std::vector<Index> buffer(static_cast<std::size_t>(n), -5);  // stale content must not matter
+      for (int draw = 0; draw < 4; ++draw) {
+        const std::vector<Index> expected = a.permutation(n);
+        b.permutation_into(buffer);
+        ASSERT_EQ(buffer, expected) << "seed " << seed << " n " << n << " draw " << draw;
+      }
+      EXPECT_EQ(a.uniform(), b.uniform()) << "the engines drifted apart: seed " << seed << " n " << n;
+    }
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "myoctl/core/rng.h"
 #include "myoctl/core/types.h"
@@ -25,7 +26,8 @@ class ExplorationNoise {
   ExplorationNoise(Index n_commands, const ExplorationNoiseConfig& config, std::uint64_t seed);
 
   // The noise for this control step (dim n_commands); redraws every
-  // hold_steps calls. At least one command is perturbed per draw.
+  // hold_steps calls. At least one command is perturbed per draw. Never
+  // allocates.
   const Vector& next();
 
   // Forget the held draw: the next call to next() draws anew.
@@ -37,6 +39,7 @@ class ExplorationNoise {
   ExplorationNoiseConfig config_;
   Rng rng_;
   Vector noise_;
+  std::vector<Index> order_;  // the permutation of each draw (dim n_commands)
   int age_;
 };
 

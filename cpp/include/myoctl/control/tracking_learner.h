@@ -24,7 +24,9 @@
 //
 // Cost per control step: esn_substeps reservoir steps (O(connections)) plus
 // one LocalGPSet prediction and at most one update (O(N²), N =
-// max_points_per_model); no allocation after configure_gp(). Not
+// max_points_per_model); no allocation after configure_gp(), except in a
+// step where a local GP refactors (IncrementalGP's drift control: O(N³),
+// O(N²) temporaries; tests/cpp/control/test_no_allocation.cpp). Not
 // thread-safe.
 #pragma once
 

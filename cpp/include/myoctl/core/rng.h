@@ -33,6 +33,10 @@ class Rng {
   Vector uniform_vector(Index n, double lo, double hi);
   // A uniformly random permutation of 0..n-1 (Fisher–Yates).
   std::vector<Index> permutation(Index n);
+  // The same permutation of 0..out.size()-1, written into `out` (any
+  // previous content is overwritten): the same draws in the same order as
+  // permutation(out.size()), and no allocation.
+  void permutation_into(std::vector<Index>& out);
 
   std::mt19937_64& engine() { return engine_; }
 

@@ -578,20 +578,15 @@ void bind_bench(py::module_& m) {
 
   m.def(
       "time_predict",
-      [](const OnlineRegressor& model, const MatrixRef& X) {
+      [](OnlineRegressor& model, const MatrixRef& X) {
+        check_shape("X", X, -1, model.n_inputs());
         Vector t(X.rows()), x(X.cols()), mean(model.n_outputs());
         double sink = 0.0;
-        const auto* ig = dynamic_cast<const IncrementalGP*>(&model);
-        const auto* ls = dynamic_cast<const LocalGPSet*>(&model);
-        const auto* ss = dynamic_cast<const SSGPR*>(&model);
-        if (ig == nullptr && ls == nullptr && ss == nullptr) {
-          throw std::invalid_argument("model: expected an IncrementalGP, LocalGPSet or SSGPR");
-        }
         py::gil_scoped_release release;
         for (Index i = 0; i < X.rows(); ++i) {
           x = X.row(i).transpose();
           Timer timer;
-          sink += ig ? ig->predict_into(x, mean) : ls ? ls->predict_into(x, mean) : ss->predict_into(x, mean);
+          sink += model.predict_into(x, mean);
           t[i] = timer.seconds();
         }
         t[0] += 0.0 * sink;

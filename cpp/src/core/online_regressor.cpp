@@ -43,6 +43,13 @@ void register_regressor(const std::string& name, const std::string& archive_type
   }
 }
 
+Prediction OnlineRegressor::predict(const VectorRef& x) {
+  Prediction p;
+  p.mean.resize(n_outputs());
+  p.variance = predict_into(x, p.mean);
+  return p;
+}
+
 std::unique_ptr<OnlineRegressor> make_regressor(const std::string& name, Index n_inputs,
                                                 Index n_outputs, const RegressorOptions& options) {
   RegressorFactory factory;

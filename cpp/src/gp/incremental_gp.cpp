@@ -134,13 +134,6 @@ void IncrementalGP::update(const VectorRef& x, const VectorRef& y) {
   }
 }
 
-Prediction IncrementalGP::predict(const VectorRef& x) {
-  Prediction p;
-  p.mean.resize(M_);
-  p.variance = predict_into(x, p.mean);
-  return p;
-}
-
 double IncrementalGP::predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) const {
   check_size("x", x.size(), D_);
   check_finite("x", x);

@@ -134,13 +134,6 @@ double LocalGPSet::predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) con
   return std::max(var, settings_.variance_floor);
 }
 
-Prediction LocalGPSet::predict(const VectorRef& x) {
-  Prediction p;
-  p.mean.resize(M_);
-  p.variance = predict_into(x, p.mean);
-  return p;
-}
-
 const IncrementalGP& LocalGPSet::model(Index k) const {
   if (k < 0 || k >= n_models_) {
     throw_argument_error("k", "must be in [0, " + std::to_string(n_models_) + "), got " + std::to_string(k));

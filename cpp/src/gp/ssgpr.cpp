@@ -86,13 +86,6 @@ double SSGPR::predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) const {
   return std::max(kernel_.noise_var() * phi_.squaredNorm(), settings_.variance_floor);
 }
 
-Prediction SSGPR::predict(const VectorRef& x) {
-  Prediction p;
-  p.mean.resize(M_);
-  p.variance = predict_into(x, p.mean);
-  return p;
-}
-
 Matrix SSGPR::weights() const {
   const Index n = 2 * F_;
   Matrix w = c_;

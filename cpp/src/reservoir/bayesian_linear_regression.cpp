@@ -97,14 +97,6 @@ double BayesianLinearRegression::update_unchecked(const VectorRef& c, const Vect
   return config_.noise_var + csc;
 }
 
-Prediction BayesianLinearRegression::predict(const VectorRef& c) {
-  check_features(c);
-  Prediction p;
-  p.mean.resize(config_.n_outputs);
-  p.variance = predict_unchecked(c, p.mean);
-  return p;
-}
-
 double BayesianLinearRegression::predict(const VectorRef& c, Eigen::Ref<Vector> mean) const {
   check_features(c);
   check_size("mean", mean.size(), config_.n_outputs);

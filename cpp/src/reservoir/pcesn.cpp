@@ -194,13 +194,6 @@ double PCESN::predict(const VectorRef& u, Eigen::Ref<Vector> mean, bool with_var
   return variance;
 }
 
-Prediction PCESN::predict(const VectorRef& u) {
-  Prediction p;
-  p.mean.resize(config_.n_outputs);
-  p.variance = predict(u, p.mean, /*with_variance=*/true);
-  return p;
-}
-
 Matrix PCESN::update_sequence(const MatrixRef& U, const MatrixRef& Y, Vector* variances) {
   check_shape("U", U, -1, config_.n_inputs);
   check_shape("Y", Y, U.rows(), config_.n_outputs);

@@ -1,6 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
+
+#include "../support/count_allocations.h"
+#include "myoctl/core/rng.h"
 
 #include "myoctl/core/archive.h"
 #include "myoctl/core/errors.h"
@@ -22,9 +28,11 @@ class RunningMean final : public OnlineRegressor {
     ++count_;
     mean_ += (y - mean_) / static_cast<double>(count_);
   }
-  Prediction predict(const VectorRef& x) override {
+  double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) override {
     check_size("x", x.size(), n_in_);
-    return {mean_, 1.0 / static_cast<double>(count_ + 1)};
+    check_size("mean", mean.size(), mean_.size());
+    mean = mean_;
+    return 1.0 / static_cast<double>(count_ + 1);
   }
   void save(const std::string& path) const override {
     ArchiveWriter w("TestRunningMean", 1);
@@ -88,6 +96,66 @@ TEST(OnlineRegressor, UnknownNamesAndOptionsAreListed) {
   }
   EXPECT_THROW(make_regressor("test_running_mean", 0, 1), std::invalid_argument);
   EXPECT_THROW(register_regressor("test_running_mean", "X", nullptr, nullptr), std::logic_error);
+}
+
+// Small settings for the models whose defaults are large.
+RegressorOptions small_options(const std::string& name) {
+  if (name == "incremental_gp") return {{"max_points", 30}};
+  if (name == "local_gp_set") return {{"max_models", 4}, {"max_points_per_model", 20}, {"n_pred", 2}};
+  if (name == "ssgpr") return {{"n_features", 16}};
+  if (name == "pcesn") return {{"n_units", 40}, {"n_components", 2}};
+  return {};
+}
+
+TEST(OnlineRegressor, PredictIntoThroughTheInterfaceNeverAllocatesForEveryRegisteredModel) {
+  ASSERT_TRUE(registered);
+  const std::vector<std::string> names = registered_regressors();
+  for (const char* expected : {"incremental_gp", "local_gp_set", "ssgpr", "bayesian_linear_regression", "pcesn"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
+  }
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    std::unique_ptr<OnlineRegressor> model = make_regressor(name, 3, 2, small_options(name));
+    Rng rng(1);
+    std::vector<Vector> xs;
+    for (int i = 0; i < 100; ++i) xs.push_back(rng.uniform_vector(3, -1, 1));
+    for (int i = 0; i < 60; ++i) model->update(xs[static_cast<std::size_t>(i)], Vector::Constant(2, std::sin(xs[static_cast<std::size_t>(i)][0])));
+    OnlineRegressor& base = *model;
+    Vector mean = Vector::Constant(2, std::numeric_limits<double>::quiet_NaN());
+    double sink = 0.0;
+    const long n = test::count_allocations([&] {
+      for (const Vector& x : xs) sink += base.predict_into(x, mean);
+    });
+    EXPECT_EQ(n, 0);
+    EXPECT_TRUE(mean.allFinite());
+    EXPECT_TRUE(std::isfinite(sink));
+    EXPECT_THROW(base.predict_into(Vector::Zero(2), mean), std::invalid_argument);
+    Vector short_mean(1);
+    EXPECT_THROW(base.predict_into(xs[0], short_mean), std::invalid_argument);
+  }
+}
+
+TEST(OnlineRegressor, PredictIsPredictIntoInAPrediction) {
+  for (const std::string& name : registered_regressors()) {
+    SCOPED_TRACE(name);
+    // Two equal models: a recurrent one (PCESN) advances on every prediction.
+    auto a = make_regressor(name, 3, 2, small_options(name));
+    auto b = make_regressor(name, 3, 2, small_options(name));
+    Rng rng(2);
+    for (int i = 0; i < 40; ++i) {
+      const Vector x = rng.uniform_vector(3, -1, 1), y = rng.uniform_vector(2, -1, 1);
+      a->update(x, y);
+      b->update(x, y);
+    }
+    for (int i = 0; i < 5; ++i) {
+      const Vector x = rng.uniform_vector(3, -1, 1);
+      Vector mean(2);
+      const double var = a->predict_into(x, mean);
+      const Prediction p = b->predict(x);
+      EXPECT_EQ(p.mean, mean);
+      EXPECT_EQ(p.variance, var);
+    }
+  }
 }
 
 }  // namespace

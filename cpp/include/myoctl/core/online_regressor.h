@@ -34,9 +34,15 @@ class OnlineRegressor {
   // std::invalid_argument and leave the model unchanged.
   virtual void update(const VectorRef& x, const VectorRef& y) = 0;
 
-  // Prediction at x (dim n_inputs). Not const: a recurrent model (PCESN)
-  // advances its internal state on every call, as on a stream.
-  virtual Prediction predict(const VectorRef& x) = 0;
+  // Prediction at x (dim n_inputs): writes the mean into `mean` (dim
+  // n_outputs) and returns the predictive variance (>= 0; 0 for a model
+  // without one). Never allocates; a wrong size of x or mean, or NaN/Inf
+  // in x, raises std::invalid_argument. Not const: a recurrent model (PCESN) advances its
+  // internal state on every call, as on a stream.
+  virtual double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) = 0;
+
+  // predict_into() into a new Prediction (allocates its mean).
+  Prediction predict(const VectorRef& x);
 
   // Saves the learned state (see archive.h); load with load_regressor().
   virtual void save(const std::string& path) const = 0;

@@ -76,6 +76,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -132,7 +133,10 @@ class IncrementalGP final : public OnlineRegressor {
   Index n_outputs() const override { return M_; }
   // add() while size() < max_points, else replace(drop_index(), x, y). O(N²).
   void update(const VectorRef& x, const VectorRef& y) override;
-  Prediction predict(const VectorRef& x) override;
+  // The const predict_into below (no state changes).
+  double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) override {
+    return std::as_const(*this).predict_into(x, mean);
+  }
   void save(const std::string& path) const override;
   std::string name() const override { return "incremental_gp"; }
 

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <memory>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -59,7 +60,10 @@ class LocalGPSet final : public OnlineRegressor {
   Index n_inputs() const override { return D_; }
   Index n_outputs() const override { return M_; }
   void update(const VectorRef& x, const VectorRef& y) override;
-  Prediction predict(const VectorRef& x) override;
+  // The const predict_into below (no state changes).
+  double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) override {
+    return std::as_const(*this).predict_into(x, mean);
+  }
   void save(const std::string& path) const override;
   std::string name() const override { return "local_gp_set"; }
   static std::unique_ptr<LocalGPSet> load(const std::string& path);

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <string>
 
 #include "myoctl/core/online_regressor.h"
@@ -42,7 +43,10 @@ class SSGPR final : public OnlineRegressor {
   Index n_inputs() const override { return D_; }
   Index n_outputs() const override { return M_; }
   void update(const VectorRef& x, const VectorRef& y) override;
-  Prediction predict(const VectorRef& x) override;
+  // The const predict_into below (no state changes).
+  double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) override {
+    return std::as_const(*this).predict_into(x, mean);
+  }
   void save(const std::string& path) const override;
   std::string name() const override { return "ssgpr"; }
   static std::unique_ptr<SSGPR> load(const std::string& path);

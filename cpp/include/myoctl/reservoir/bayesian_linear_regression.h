@@ -20,8 +20,8 @@
 //
 // Cost: update O(F^2 + F O) (one symmetric matrix-vector product and one
 // symmetric rank-1 update on the lower triangle of S); predict_mean O(F O);
-// predict with variance O(F^2). None of them allocates except the
-// OnlineRegressor::predict() result vector. Not thread-safe, const calls
+// predict with variance O(F^2). None of them allocates except
+// OnlineRegressor::predict() (its result vector). Not thread-safe, const calls
 // included (they share a working buffer): one thread per instance.
 #pragma once
 
@@ -57,7 +57,9 @@ class BayesianLinearRegression final : public OnlineRegressor {
   Index n_inputs() const override { return config_.n_features; }
   Index n_outputs() const override { return config_.n_outputs; }
   void update(const VectorRef& c, const VectorRef& y) override;
-  Prediction predict(const VectorRef& c) override;
+  // predict(c, mean) below.
+  double predict_into(const VectorRef& c, Eigen::Ref<Vector> mean) override { return predict(c, mean); }
+  using OnlineRegressor::predict;
   void save(const std::string& path) const override;
   std::string name() const override { return kRegistryName; }
 

@@ -79,7 +79,11 @@ class PCESN final : public OnlineRegressor {
 
   // OnlineRegressor: one stream step each (see the file comment).
   void update(const VectorRef& u, const VectorRef& y) override;
-  Prediction predict(const VectorRef& u) override;
+  // predict(u, mean, true) below.
+  double predict_into(const VectorRef& u, Eigen::Ref<Vector> mean) override {
+    return predict(u, mean, /*with_variance=*/true);
+  }
+  using OnlineRegressor::predict;
   void save(const std::string& path) const override;
 
   // Predict-then-learn: writes the prediction made before learning y into

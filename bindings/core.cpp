@@ -2,10 +2,42 @@
 
 #include "bindings.h"
 #include "myoctl/core/archive.h"
+#include "myoctl/core/errors.h"
 #include "myoctl/core/online_regressor.h"
 #include "myoctl/core/version.h"
 
 namespace myoctl::bindings {
+namespace {
+
+// Python keyword arguments as registry options: bool, int (and anything with
+// __index__, e.g. numpy integers), float and str; anything else is a
+// ValueError naming the option.
+RegressorOptions options_from_kwargs(const std::string& model, const py::kwargs& kwargs) {
+  RegressorOptions options;
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = py::cast<std::string>(key);
+    const std::string where = model + ": option '" + name + "'";
+    if (PyBool_Check(value.ptr())) {
+      options[name] = value.cast<bool>();
+    } else if (PyLong_Check(value.ptr()) || PyIndex_Check(value.ptr())) {
+      int overflow = 0;
+      const py::int_ as_int = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
+      const long long v = PyLong_AsLongLongAndOverflow(as_int.ptr(), &overflow);
+      if (overflow != 0) throw_argument_error(where, "int out of the 64-bit signed range, got " + py::str(value).cast<std::string>());
+      options[name] = static_cast<std::int64_t>(v);
+    } else if (PyFloat_Check(value.ptr())) {
+      options[name] = value.cast<double>();
+    } else if (PyUnicode_Check(value.ptr())) {
+      options[name] = value.cast<std::string>();
+    } else {
+      throw_argument_error(where, "expected a bool, int, float or str, got a " +
+                                      py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+    }
+  }
+  return options;
+}
+
+}  // namespace
 
 void bind_core(py::module_& m) {
   // A file with the wrong content is a bad argument (ValueError); a file that
@@ -42,11 +74,31 @@ void bind_core(py::module_& m) {
            "Prediction at x (n_inputs,): (mean (n_outputs,), variance).")
       .def("save", &OnlineRegressor::save, py::arg("path"));
 
-  m.def("make_regressor", &make_regressor, py::arg("name"), py::arg("n_inputs"), py::arg("n_outputs"),
-        py::arg("options") = RegressorOptions{},
-        "A new online regressor by registry name; options is a dict of name -> number.");
-  m.def("load_regressor", &load_regressor, py::arg("path"), "Load any registered online regressor from a file.");
-  m.def("registered_regressors", &registered_regressors, "Names of the registered online regressors.");
+  m.def(
+      "make_regressor",
+      [](const std::string& name, Index n_inputs, Index n_outputs, const py::kwargs& options) {
+        return make_regressor(name, n_inputs, n_outputs, options_from_kwargs(name, options));
+      },
+      py::arg("name"), py::arg("n_inputs"), py::arg("n_outputs"), R"(A new online regressor by registry name.
+
+Parameters
+----------
+name : str
+    One of registered_regressors().
+n_inputs, n_outputs : int
+    >= 1.
+**options
+    The model's options, each a bool, int, float or str (an enum by name,
+    e.g. ``mode="cholesky"``). An unknown name, or a value of the wrong type
+    or out of range, raises ValueError naming the option.
+
+Returns
+-------
+OnlineRegressor
+    The concrete class (e.g. myoctl.gp.IncrementalGP).)");
+  m.def("load_regressor", &load_regressor, py::arg("path"),
+        "Load any registered online regressor from a file written by its save(); returns the concrete class.");
+  m.def("registered_regressors", &registered_regressors, "Names of the registered online regressors, sorted.");
 }
 
 }  // namespace myoctl::bindings

@@ -3,6 +3,7 @@ set(MYOCTL_CORE_SOURCES
   src/core/archive.cpp
   src/core/errors.cpp
   src/core/online_regressor.cpp
+  src/core/regressor_options.cpp
   src/core/rng.cpp
   src/core/version.cpp
 )

@@ -6,6 +6,7 @@ set(MYOCTL_CPP_TESTS
   cpp/core/test_archive.cpp
   cpp/core/test_errors.cpp
   cpp/core/test_online_regressor.cpp
+  cpp/core/test_regressor_options.cpp
   cpp/core/test_rng.cpp
   cpp/sim/test_faults.cpp
   cpp/sim/test_model_files.cpp

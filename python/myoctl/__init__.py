@@ -2,13 +2,17 @@
 
 The algorithms live in the compiled core (``myoctl._core``, C++17); this
 package re-exports them by area (``myoctl.sim``, ...) and orchestrates
-experiments (``myoctl.experiments``) and the ``myoctl`` command.
+experiments (``myoctl.experiments``) and the ``myoctl`` command. The online
+learners share one interface and a registry by name: ``make_regressor(name,
+n_inputs, n_outputs, **options)``, ``load_regressor(path)``,
+``registered_regressors()``.
 """
 from __future__ import annotations
 
 import os as _os
 
 from . import _core
+from ._core import load_regressor, make_regressor, registered_regressors
 
 __version__: str = _core.version()
 
@@ -24,4 +28,14 @@ from . import control  # noqa: E402
 from . import reservoir  # noqa: E402
 from . import vision  # noqa: E402
 
-__all__ = ["__version__", "sim", "gp", "control", "vision", "reservoir"]
+__all__ = [
+    "__version__",
+    "sim",
+    "gp",
+    "control",
+    "vision",
+    "reservoir",
+    "make_regressor",
+    "load_regressor",
+    "registered_regressors",
+]

@@ -11,7 +11,7 @@ inverse_dynamics method:
 - :func:`spectral_radius` -- largest absolute eigenvalue of a square matrix.
 
 ``PCESN`` and ``BayesianLinearRegression`` are online regressors
-(``myoctl._core.make_regressor("pcesn", ...)``, ``load_regressor(path)``).
+(``myoctl.make_regressor("pcesn", ...)``, ``myoctl.load_regressor(path)``).
 """
 from ._core.reservoir import (  # noqa: F401
     PCESN,

@@ -289,13 +289,13 @@ def test_bad_input_is_a_value_error_naming_the_argument():
 
 def test_online_models_are_in_the_registry():
     assert {"incremental_gp", "local_gp_set", "ssgpr"} <= set(_core.registered_regressors())
-    m = _core.make_regressor("incremental_gp", 3, 2, {"max_points": 20, "cholesky": 1})
+    m = _core.make_regressor("incremental_gp", 3, 2, max_points=20, mode="cholesky")
     assert isinstance(m, gp.IncrementalGP) and isinstance(m, _core.OnlineRegressor)
     assert m.max_points == 20 and m.mode == "cholesky" and m.n_inputs == 3
     assert isinstance(_core.make_regressor("local_gp_set", 2, 1), gp.LocalGPSet)
-    assert isinstance(_core.make_regressor("ssgpr", 2, 1, {"n_features": 10}), gp.SSGPR)
+    assert isinstance(_core.make_regressor("ssgpr", 2, 1, n_features=10), gp.SSGPR)
     with pytest.raises(ValueError, match="unknown option 'max_pts'"):
-        _core.make_regressor("incremental_gp", 3, 2, {"max_pts": 20})
+        _core.make_regressor("incremental_gp", 3, 2, max_pts=20)
 
 
 def test_long_calls_release_the_gil():

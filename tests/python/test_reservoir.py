@@ -362,14 +362,14 @@ def test_pcesn_bad_input_raises_value_error_and_changes_nothing(tmp_path):
 def test_pcesn_and_bayesian_regression_are_registered_online_regressors():
     names = _core.registered_regressors()
     assert "pcesn" in names and "bayesian_linear_regression" in names
-    model = _core.make_regressor("pcesn", 4, 2, {"n_units": 40, "n_components": 2, "seed": 1})
+    model = _core.make_regressor("pcesn", 4, 2, n_units=40, n_components=2, seed=1)
     assert isinstance(model, PCESN) and model.n_features == 43
-    blr = _core.make_regressor("bayesian_linear_regression", 4, 2, {"noise_var": 0.1})
+    blr = _core.make_regressor("bayesian_linear_regression", 4, 2, noise_var=0.1)
     assert isinstance(blr, BayesianLinearRegression)
     blr.update(np.ones(4), np.ones(2))
     assert blr.predict(np.ones(4)).mean.shape == (2,)
     with pytest.raises(ValueError, match="unknown option 'units'"):
-        _core.make_regressor("pcesn", 4, 2, {"units": 40})
+        _core.make_regressor("pcesn", 4, 2, units=40)
 
 
 def test_sequence_calls_release_the_gil():

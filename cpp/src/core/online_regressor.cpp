@@ -1,6 +1,5 @@
 #include "myoctl/core/online_regressor.h"
 
-#include <algorithm>
 #include <mutex>
 #include <stdexcept>
 
@@ -82,22 +81,6 @@ std::vector<std::string> registered_regressors() {
   std::vector<std::string> names;
   for (const auto& [name, entry] : registry()) names.push_back(name);
   return names;
-}
-
-double option_or(const RegressorOptions& options, const std::string& key, double fallback) {
-  auto it = options.find(key);
-  return it == options.end() ? fallback : it->second;
-}
-
-void check_option_names(const std::string& model, const RegressorOptions& options,
-                        const std::vector<std::string>& allowed) {
-  for (const auto& [key, value] : options) {
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw_argument_error("options", "unknown option '" + key + "' for " + model + "; allowed: " + list);
-    }
-  }
 }
 
 }  // namespace myoctl

@@ -784,17 +784,17 @@ namespace {
   register_regressor(
       "incremental_gp", "IncrementalGP",
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
-        check_option_names("incremental_gp", o,
-                           {"lengthscale", "signal_var", "noise_var", "max_points", "refactor_every", "cholesky",
-                            "least_change", "variance_floor"});
+        const RegressorOptionReader r("incremental_gp", o,
+                                      {"lengthscale", "signal_var", "noise_var", "max_points", "refactor_every",
+                                       "mode", "drop", "variance_floor"});
         IncrementalGPSettings s;
-        s.max_points = detail::option_index(o, "max_points", s.max_points, 1);
+        s.max_points = r.integer("max_points", s.max_points, 1);
         s.n_outputs = n_outputs;
-        s.refactor_every = detail::option_index(o, "refactor_every", s.refactor_every, 0);
-        s.mode = detail::option_flag(o, "cholesky") ? UpdateMode::kCholesky : UpdateMode::kInverse;
-        s.drop = detail::option_flag(o, "least_change") ? DropPolicy::kLeastChange : DropPolicy::kOldest;
-        s.variance_floor = option_or(o, "variance_floor", s.variance_floor);
-        return std::make_unique<IncrementalGP>(detail::se_kernel_from_options(n_inputs, o), s);
+        s.refactor_every = r.integer("refactor_every", s.refactor_every, 0);
+        s.mode = r.choice("mode", parse_update_mode, s.mode);
+        s.drop = r.choice("drop", parse_drop_policy, s.drop);
+        s.variance_floor = r.real("variance_floor", s.variance_floor);
+        return std::make_unique<IncrementalGP>(detail::se_kernel_from_options(n_inputs, r), s);
       },
       [](const std::string& path) -> std::unique_ptr<OnlineRegressor> { return IncrementalGP::load(path); });
   return true;

@@ -228,21 +228,21 @@ namespace {
   register_regressor(
       "local_gp_set", "LocalGPSet",
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
-        check_option_names("local_gp_set", o,
-                           {"lengthscale", "signal_var", "noise_var", "max_models", "max_points_per_model",
-                            "min_closeness", "n_pred", "refactor_every", "cholesky", "least_change",
-                            "variance_floor"});
+        const RegressorOptionReader r("local_gp_set", o,
+                                      {"lengthscale", "signal_var", "noise_var", "max_models",
+                                       "max_points_per_model", "min_closeness", "n_pred", "refactor_every", "mode",
+                                       "drop", "variance_floor"});
         LocalGPSetSettings s;
-        s.max_models = detail::option_index(o, "max_models", s.max_models, 1);
-        s.max_points_per_model = detail::option_index(o, "max_points_per_model", s.max_points_per_model, 1);
-        s.min_closeness = option_or(o, "min_closeness", s.min_closeness);
-        s.n_pred = detail::option_index(o, "n_pred", s.n_pred, 1);
+        s.max_models = r.integer("max_models", s.max_models, 1);
+        s.max_points_per_model = r.integer("max_points_per_model", s.max_points_per_model, 1);
+        s.min_closeness = r.real("min_closeness", s.min_closeness);
+        s.n_pred = r.integer("n_pred", s.n_pred, 1);
         s.n_outputs = n_outputs;
-        s.refactor_every = detail::option_index(o, "refactor_every", s.refactor_every, 0);
-        s.mode = detail::option_flag(o, "cholesky") ? UpdateMode::kCholesky : UpdateMode::kInverse;
-        s.drop = detail::option_flag(o, "least_change") ? DropPolicy::kLeastChange : DropPolicy::kOldest;
-        s.variance_floor = option_or(o, "variance_floor", s.variance_floor);
-        return std::make_unique<LocalGPSet>(detail::se_kernel_from_options(n_inputs, o), s);
+        s.refactor_every = r.integer("refactor_every", s.refactor_every, 0);
+        s.mode = r.choice("mode", parse_update_mode, s.mode);
+        s.drop = r.choice("drop", parse_drop_policy, s.drop);
+        s.variance_floor = r.real("variance_floor", s.variance_floor);
+        return std::make_unique<LocalGPSet>(detail::se_kernel_from_options(n_inputs, r), s);
       },
       [](const std::string& path) -> std::unique_ptr<OnlineRegressor> { return LocalGPSet::load(path); });
   return true;

@@ -146,13 +146,14 @@ namespace {
   register_regressor(
       "ssgpr", "SSGPR",
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
-        check_option_names("ssgpr", o, {"lengthscale", "signal_var", "noise_var", "n_features", "seed", "variance_floor"});
+        const RegressorOptionReader r("ssgpr", o,
+                                      {"lengthscale", "signal_var", "noise_var", "n_features", "seed", "variance_floor"});
         SSGPRSettings s;
-        s.n_features = detail::option_index(o, "n_features", s.n_features, 1);
+        s.n_features = r.integer("n_features", s.n_features, 1);
         s.n_outputs = n_outputs;
-        s.seed = static_cast<std::uint64_t>(detail::option_index(o, "seed", 0, 0));
-        s.variance_floor = option_or(o, "variance_floor", s.variance_floor);
-        return std::make_unique<SSGPR>(detail::se_kernel_from_options(n_inputs, o), s);
+        s.seed = r.seed("seed", s.seed);
+        s.variance_floor = r.real("variance_floor", s.variance_floor);
+        return std::make_unique<SSGPR>(detail::se_kernel_from_options(n_inputs, r), s);
       },
       [](const std::string& path) -> std::unique_ptr<OnlineRegressor> { return SSGPR::load(path); });
   return true;

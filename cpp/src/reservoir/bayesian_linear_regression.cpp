@@ -19,13 +19,14 @@ const bool registered = [] {
   register_regressor(
       BayesianLinearRegression::kRegistryName, BayesianLinearRegression::kArchiveType,
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
-        check_option_names(BayesianLinearRegression::kRegistryName, o, {"prior_var", "noise_var", "forgetting"});
+        const RegressorOptionReader r(BayesianLinearRegression::kRegistryName, o,
+                                      {"prior_var", "noise_var", "forgetting"});
         BlrConfig c;
         c.n_features = n_inputs;
         c.n_outputs = n_outputs;
-        c.prior_var = option_or(o, "prior_var", c.prior_var);
-        c.noise_var = option_or(o, "noise_var", c.noise_var);
-        c.forgetting = option_or(o, "forgetting", c.forgetting);
+        c.prior_var = r.real("prior_var", c.prior_var);
+        c.noise_var = r.real("noise_var", c.noise_var);
+        c.forgetting = r.real("forgetting", c.forgetting);
         return std::make_unique<BayesianLinearRegression>(c);
       },
       [](const std::string& path) -> std::unique_ptr<OnlineRegressor> { return BayesianLinearRegression::load(path); });

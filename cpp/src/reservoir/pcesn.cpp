@@ -50,50 +50,38 @@ std::unique_ptr<BayesianLinearRegression> make_readout(const PcesnConfig& c) {
   return std::make_unique<BayesianLinearRegression>(b);
 }
 
-// An integer-valued registry option.
-Index integer_option(const RegressorOptions& o, const std::string& key, Index fallback) {
-  const double v = option_or(o, key, static_cast<double>(fallback));
-  if (!(std::isfinite(v) && v == std::floor(v) && std::abs(v) < 9e15)) {
-    throw_argument_error(key, "must be an integer, got " + std::to_string(v));
-  }
-  return static_cast<Index>(v);
-}
-
 // Registry entry: make_regressor("pcesn", n_inputs, n_outputs, options).
 const bool registered = [] {
   register_regressor(
       PCESN::kRegistryName, PCESN::kArchiveType,
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
-        check_option_names(PCESN::kRegistryName, o,
-                           {"n_components", "n_units", "spectral_radius", "input_scale", "sparsity", "leak_rate",
-                            "activation", "feedback_scale", "bias_scale", "pca_learning_rate", "pca_decay",
-                            "pca_activation", "prior_var", "noise_var", "forgetting", "seed"});
+        const RegressorOptionReader r(PCESN::kRegistryName, o,
+                                      {"n_components", "n_units", "spectral_radius", "input_scale", "sparsity",
+                                       "leak_rate", "activation", "feedback_scale", "bias_scale",
+                                       "pca_learning_rate", "pca_decay", "pca_activation", "prior_var", "noise_var",
+                                       "forgetting", "seed"});
         PcesnConfig c;
         c.n_inputs = n_inputs;
         c.n_outputs = n_outputs;
-        c.n_components = integer_option(o, "n_components", c.n_components);
-        c.n_units = integer_option(o, "n_units", c.n_units);
-        c.spectral_radius = option_or(o, "spectral_radius", c.spectral_radius);
-        c.input_scale = option_or(o, "input_scale", c.input_scale);
-        c.sparsity = option_or(o, "sparsity", c.sparsity);
-        c.leak_rate = option_or(o, "leak_rate", c.leak_rate);
-        // activation: 0 = tanh, 1 = fermi; pca_activation: 0 = linear, 1 = tanh, 2 = fermi.
-        const Index act = integer_option(o, "activation", 0);
-        if (act != 0 && act != 1) throw_argument_error("activation", "must be 0 (tanh) or 1 (fermi)");
-        c.activation = act == 0 ? Activation::kTanh : Activation::kFermi;
-        const Index pact = integer_option(o, "pca_activation", 0);
-        if (pact < 0 || pact > 2) throw_argument_error("pca_activation", "must be 0 (linear), 1 (tanh) or 2 (fermi)");
-        c.pca_activation = pact == 0 ? Activation::kLinear : (pact == 1 ? Activation::kTanh : Activation::kFermi);
-        c.feedback_scale = option_or(o, "feedback_scale", c.feedback_scale);
-        c.bias_scale = option_or(o, "bias_scale", c.bias_scale);
-        c.pca_learning_rate = option_or(o, "pca_learning_rate", c.pca_learning_rate);
-        c.pca_decay = option_or(o, "pca_decay", c.pca_decay);
-        c.prior_var = option_or(o, "prior_var", c.prior_var);
-        c.noise_var = option_or(o, "noise_var", c.noise_var);
-        c.forgetting = option_or(o, "forgetting", c.forgetting);
-        const Index seed = integer_option(o, "seed", 0);
-        if (seed < 0) throw_argument_error("seed", "must be >= 0");
-        c.seed = static_cast<std::uint64_t>(seed);
+        c.n_components = r.integer("n_components", c.n_components, 0);
+        c.n_units = r.integer("n_units", c.n_units, 1);
+        c.spectral_radius = r.real("spectral_radius", c.spectral_radius);
+        c.input_scale = r.real("input_scale", c.input_scale);
+        c.sparsity = r.real("sparsity", c.sparsity);
+        c.leak_rate = r.real("leak_rate", c.leak_rate);
+        const auto activation = [](const std::string& where, const std::string& name) {
+          return parse_activation(name, where);
+        };
+        c.activation = r.choice("activation", activation, c.activation);
+        c.pca_activation = r.choice("pca_activation", activation, c.pca_activation);
+        c.feedback_scale = r.real("feedback_scale", c.feedback_scale);
+        c.bias_scale = r.real("bias_scale", c.bias_scale);
+        c.pca_learning_rate = r.real("pca_learning_rate", c.pca_learning_rate);
+        c.pca_decay = r.real("pca_decay", c.pca_decay);
+        c.prior_var = r.real("prior_var", c.prior_var);
+        c.noise_var = r.real("noise_var", c.noise_var);
+        c.forgetting = r.real("forgetting", c.forgetting);
+        c.seed = r.seed("seed", c.seed);
         return std::make_unique<PCESN>(c);
       },
       [](const std::string& path) -> std::unique_ptr<OnlineRegressor> { return PCESN::load(path); });

@@ -60,8 +60,8 @@ const bool registered = [] {
   register_regressor(
       "test_running_mean", "TestRunningMean",
       [](Index n_in, Index n_out, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
-        check_option_names("test_running_mean", o, {"prior"});
-        return std::make_unique<RunningMean>(n_in, n_out, option_or(o, "prior", 0.0));
+        const RegressorOptionReader r("test_running_mean", o, {"prior"});
+        return std::make_unique<RunningMean>(n_in, n_out, r.real("prior", 0.0));
       },
       &RunningMean::load);
   return true;
@@ -92,7 +92,8 @@ TEST(OnlineRegressor, UnknownNamesAndOptionsAreListed) {
     make_regressor("test_running_mean", 1, 1, {{"priro", 1.0}});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown option 'priro'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("test_running_mean: unknown option 'priro'; known: prior"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(make_regressor("test_running_mean", 0, 1), std::invalid_argument);
   EXPECT_THROW(register_regressor("test_running_mean", "X", nullptr, nullptr), std::logic_error);

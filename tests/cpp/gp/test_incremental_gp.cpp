@@ -404,11 +404,14 @@ TEST(IncrementalGP, AnotherVersionOrATruncatedFileIsAClearError) {
 }
 
 TEST(IncrementalGP, IsRegisteredAsAnOnlineRegressor) {
-  auto m = make_regressor("incremental_gp", 2, 1, {{"max_points", 30}, {"cholesky", 1}, {"lengthscale", 0.5}});
+  auto m = make_regressor("incremental_gp", 2, 1, {{"max_points", 30}, {"mode", "cholesky"}, {"drop", "least_change"}, {"lengthscale", 0.5}});
   EXPECT_EQ(m->name(), "incremental_gp");
   auto* g = dynamic_cast<IncrementalGP*>(m.get());
   ASSERT_NE(g, nullptr);
   EXPECT_EQ(g->settings().mode, UpdateMode::kCholesky);
+  EXPECT_EQ(g->settings().drop, DropPolicy::kLeastChange);
+  EXPECT_EQ(dynamic_cast<IncrementalGP&>(*make_regressor("incremental_gp", 2, 1)).settings().mode,
+            IncrementalGPSettings().mode);
   EXPECT_EQ(g->max_points(), 30);
   Rng rng(19);
   for (int i = 0; i < 50; ++i) {
@@ -422,6 +425,8 @@ TEST(IncrementalGP, IsRegisteredAsAnOnlineRegressor) {
   EXPECT_EQ(loaded->predict(Vector::Constant(2, 0.1)).mean, m->predict(Vector::Constant(2, 0.1)).mean);
   EXPECT_THROW(make_regressor("incremental_gp", 2, 1, {{"max_point", 30}}), std::invalid_argument);
   EXPECT_THROW(make_regressor("incremental_gp", 2, 1, {{"max_points", 2.5}}), std::invalid_argument);
+  EXPECT_THROW(make_regressor("incremental_gp", 2, 1, {{"mode", "qr"}}), std::invalid_argument);
+  EXPECT_THROW(make_regressor("incremental_gp", 2, 1, {{"mode", 1}}), std::invalid_argument);
   std::filesystem::remove(path);
 }
 

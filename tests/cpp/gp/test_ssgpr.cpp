@@ -108,5 +108,16 @@ TEST(SSGPR, BadInputIsRejectedAndTheRegistryMakesOne) {
   EXPECT_EQ(dynamic_cast<SSGPR&>(*r).n_features(), 16);
 }
 
+TEST(SSGPR, RegistrySeedKeepsAll64Bits) {
+  // 2^53 and 2^53 + 1 are one double: as a double option they built the same model.
+  const std::int64_t big = (std::int64_t{1} << 53) + 1;
+  auto a = make_regressor("ssgpr", 2, 1, {{"n_features", 8}, {"seed", big}});
+  auto b = make_regressor("ssgpr", 2, 1, {{"n_features", 8}, {"seed", big - 1}});
+  EXPECT_EQ(dynamic_cast<SSGPR&>(*a).settings().seed, static_cast<std::uint64_t>(big));
+  EXPECT_NE(dynamic_cast<SSGPR&>(*a).frequencies(), dynamic_cast<SSGPR&>(*b).frequencies());
+  EXPECT_THROW(make_regressor("ssgpr", 2, 1, {{"seed", -1}}), std::invalid_argument);
+  EXPECT_THROW(make_regressor("ssgpr", 2, 1, {{"seed", 2.0}}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace myoctl::gp

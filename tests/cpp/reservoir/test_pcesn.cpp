@@ -226,13 +226,21 @@ TEST(PCESN, BadInputNamesTheArgumentAndChangesNothing) {
 }
 
 TEST(PCESN, RegistryBuildsItFromOptions) {
-  auto model = make_regressor("pcesn", 3, 1, {{"n_units", 40}, {"n_components", 2}, {"seed", 4}});
+  auto model = make_regressor("pcesn", 3, 1,
+                              {{"n_units", 40}, {"n_components", 2}, {"seed", 4}, {"activation", "fermi"},
+                               {"pca_activation", "tanh"}, {"leak_rate", 0.5}});
   auto* pcesn = dynamic_cast<PCESN*>(model.get());
   ASSERT_NE(pcesn, nullptr);
   EXPECT_EQ(pcesn->config().n_units, 40);
+  EXPECT_EQ(pcesn->config().activation, Activation::kFermi);
+  EXPECT_EQ(pcesn->config().pca_activation, Activation::kTanh);
+  EXPECT_EQ(pcesn->config().leak_rate, 0.5);
+  EXPECT_EQ(pcesn->config().seed, 4u);
   EXPECT_EQ(pcesn->n_features(), 40 + 2 + 1);
   EXPECT_THROW(make_regressor("pcesn", 3, 1, {{"n_units", 40.5}}), std::invalid_argument);
   EXPECT_THROW(make_regressor("pcesn", 3, 1, {{"units", 40}}), std::invalid_argument);
+  EXPECT_THROW(make_regressor("pcesn", 3, 1, {{"activation", 1}}), std::invalid_argument);  // was a float flag
+  EXPECT_THROW(make_regressor("pcesn", 3, 1, {{"activation", "relu"}}), std::invalid_argument);
 }
 
 }  // namespace

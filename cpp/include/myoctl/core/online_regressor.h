@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "myoctl/core/regressor_options.h"
 #include "myoctl/core/types.h"
 
 namespace myoctl {
@@ -51,9 +52,8 @@ class OnlineRegressor {
   virtual std::string name() const = 0;
 };
 
-// Options for a factory: name -> value. Each factory rejects unknown names.
-using RegressorOptions = std::map<std::string, double>;
-
+// A factory reads its options with a RegressorOptionReader
+// (regressor_options.h), which rejects unknown names and wrong types.
 using RegressorFactory = std::function<std::unique_ptr<OnlineRegressor>(
     Index n_inputs, Index n_outputs, const RegressorOptions& options)>;
 using RegressorLoader =
@@ -74,12 +74,5 @@ std::unique_ptr<OnlineRegressor> load_regressor(const std::string& path);
 
 // Names of the registered models, sorted.
 std::vector<std::string> registered_regressors();
-
-// Reads option `key` from `options`, or `fallback` when absent.
-double option_or(const RegressorOptions& options, const std::string& key, double fallback);
-
-// Throws std::invalid_argument naming any key of `options` not in `allowed`.
-void check_option_names(const std::string& model, const RegressorOptions& options,
-                        const std::vector<std::string>& allowed);
 
 }  // namespace myoctl

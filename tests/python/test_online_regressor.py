@@ -1,0 +1,63 @@
+"""The online-regressor registry from Python (bindings/core.cpp): myoctl.make_regressor,
+load_regressor and registered_regressors, with typed options."""
+import numpy as np
+import pytest
+
+import myoctl
+from myoctl import gp, reservoir
+
+
+def test_registry_is_exported_from_the_package():
+    for name in ("make_regressor", "load_regressor", "registered_regressors"):
+        assert name in myoctl.__all__ and callable(getattr(myoctl, name))
+    names = myoctl.registered_regressors()
+    assert names == sorted(names)
+    assert {"incremental_gp", "local_gp_set", "ssgpr", "bayesian_linear_regression", "pcesn"} <= set(names)
+
+
+def test_bool_int_float_and_str_options_reach_the_model():
+    m = myoctl.make_regressor("incremental_gp", 2, 1, max_points=25, mode="cholesky", drop="least_change",
+                              lengthscale=0.5, noise_var=1e-3)
+    assert isinstance(m, gp.IncrementalGP)
+    assert m.max_points == 25 and m.mode == "cholesky"
+    # an int where a float is expected is fine
+    assert isinstance(myoctl.make_regressor("bayesian_linear_regression", 3, 1, prior_var=2), reservoir.BayesianLinearRegression)
+    p = myoctl.make_regressor("pcesn", 3, 1, n_units=30, activation="fermi", seed=np.int64(5))
+    assert isinstance(p, reservoir.PCESN)
+
+
+def test_a_64_bit_seed_is_kept_exactly():
+    # 2**53 and 2**53 + 1 are one float: as float options they gave one model.
+    a = myoctl.make_regressor("ssgpr", 2, 1, n_features=8, seed=2**53 + 1)
+    b = myoctl.make_regressor("ssgpr", 2, 1, n_features=8, seed=2**53)
+    assert not np.array_equal(a.frequencies, b.frequencies)
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        ({"max_points": 2.5}, r"incremental_gp: option 'max_points': expected an int >= 1, got 2.5 \(float\)"),
+        ({"max_points": True}, r"option 'max_points': expected an int >= 1, got true \(bool\)"),
+        ({"mode": 1}, r"incremental_gp: option 'mode': expected a str, got 1 \(int\)"),
+        ({"mode": "qr"}, r"incremental_gp: option 'mode': must be 'inverse' or 'cholesky', got 'qr'"),
+        ({"lengthscale": "wide"}, r"option 'lengthscale': expected a finite float"),
+        ({"lengthscale": [1.0]}, r"incremental_gp: option 'lengthscale': expected a bool, int, float or str, got a list"),
+        ({"refactor_every": 2**70}, r"option 'refactor_every': int out of the 64-bit signed range"),
+        ({"max_pts": 3}, r"unknown option 'max_pts'; known: .*max_points"),
+    ],
+)
+def test_a_wrong_option_is_a_value_error_naming_it(options, message):
+    with pytest.raises(ValueError, match=message):
+        myoctl.make_regressor("incremental_gp", 2, 1, **options)
+
+
+def test_load_regressor_returns_the_concrete_class(tmp_path):
+    m = myoctl.make_regressor("local_gp_set", 2, 1, max_models=3, max_points_per_model=10)
+    rng = np.random.default_rng(0)
+    for x in rng.uniform(-1, 1, size=(30, 2)):
+        m.update(x, np.array([np.sin(x[0])]))
+    path = str(tmp_path / "set.bin")
+    m.save(path)
+    loaded = myoctl.load_regressor(path)
+    assert isinstance(loaded, gp.LocalGPSet)
+    np.testing.assert_array_equal(loaded.predict(np.zeros(2)).mean, m.predict(np.zeros(2)).mean)

@@ -38,16 +38,12 @@ if(SKBUILD)
   # A wheel: everything lives in the package directory myoctl/ of site-packages.
   set(MYOCTL_LIB_DIR myoctl)
   set(MYOCTL_MODELS_DIR myoctl/models)
-  set(MYOCTL_PYTHON_DIR .)
 else()
   set(MYOCTL_LIB_DIR ${CMAKE_INSTALL_LIBDIR})
   set(MYOCTL_MODELS_DIR ${CMAKE_INSTALL_DATADIR}/myoctl/models)
-  # Where `cmake --install` puts the Python package; Debian's rules set this
-  # to its dist-packages directory.
-  set(MYOCTL_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
-      "Install directory of the Python package, relative to the prefix")
-  set(MYOCTL_PYTHON_DIR ${MYOCTL_PYTHON_INSTALL_DIR})
 endif()
+# The Python package's directory (MYOCTL_PYTHON_INSTALL_DIR) is set in
+# bindings/CMakeLists.txt from the Python found there.
 # The library finds its bundled models relative to its own file.
 file(RELATIVE_PATH MYOCTL_MODELS_RELDIR "/root/${MYOCTL_LIB_DIR}" "/root/${MYOCTL_MODELS_DIR}")
 

@@ -3,15 +3,34 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 
+# Where `cmake --install` puts the package, relative to the prefix. A wheel:
+# the root of site-packages. Otherwise by default where the Python found
+# above looks for packages under a prefix: its posix_prefix scheme (e.g.
+# lib/python3.11/site-packages), or Debian's deb_system scheme
+# (lib/python3/dist-packages) when installing its own /usr/bin/python3 into /usr.
+if(SKBUILD)
+  set(MYOCTL_PYTHON_DIR .)
+else()
+  execute_process(
+    COMMAND ${Python_EXECUTABLE} -c "import sys, sysconfig
+debian = 'deb_system' in sysconfig.get_scheme_names() and sys.argv[1] == '/usr' and sys.base_prefix == '/usr'
+scheme = 'deb_system' if debian else 'posix_prefix'
+print(sysconfig.get_path('platlib', scheme, vars={'base': '', 'platbase': ''}).lstrip('/'))" ${CMAKE_INSTALL_PREFIX}
+    OUTPUT_VARIABLE MYOCTL_PYTHON_DEFAULT_DIR OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+  set(MYOCTL_PYTHON_INSTALL_DIR "${MYOCTL_PYTHON_DEFAULT_DIR}" CACHE STRING
+      "Install directory of the Python package, relative to the prefix (default: from ${Python_EXECUTABLE})")
+  set(MYOCTL_PYTHON_DIR ${MYOCTL_PYTHON_INSTALL_DIR})
+endif()
+
 set(MYOCTL_BINDING_SOURCES
   module.cpp
   core.cpp
   sim.cpp
 )
-include(gp_sources.cmake OPTIONAL)
-include(reservoir_sources.cmake OPTIONAL)
-include(control_sources.cmake OPTIONAL)
-include(vision_sources.cmake OPTIONAL)
+include(gp_sources.cmake)
+include(reservoir_sources.cmake)
+include(control_sources.cmake)
+include(vision_sources.cmake)
 
 pybind11_add_module(_core ${MYOCTL_BINDING_SOURCES})
 target_link_libraries(_core PRIVATE myoctl::myoctl)

@@ -1,12 +1,6 @@
 # ctest script: stage-install myoctl, build the standalone example against it
 # with find_package(myoctl), then run it. Fails on the first failing step.
-function(run_step)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    string(REPLACE ";" " " cmd "${ARGN}")
-    message(FATAL_ERROR "failed (${rc}): ${cmd}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_step.cmake)
 
 file(REMOVE_RECURSE ${STAGE_DIR} ${STAGE_DIR}-example)
 run_step(${CMAKE_COMMAND} --install ${MYOCTL_BINARY_DIR} --prefix ${STAGE_DIR})

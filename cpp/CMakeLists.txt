@@ -17,10 +17,10 @@ set(MYOCTL_SIM_SOURCES
   src/sim/plant.cpp
   src/sim/sensor_noise.cpp
 )
-include(src/gp/sources.cmake OPTIONAL)
-include(src/reservoir/sources.cmake OPTIONAL)
-include(src/vision/sources.cmake OPTIONAL)
-include(src/control/sources.cmake OPTIONAL)
+include(src/gp/sources.cmake)
+include(src/reservoir/sources.cmake)
+include(src/vision/sources.cmake)
+include(src/control/sources.cmake)
 
 add_library(myoctl SHARED
   ${MYOCTL_CORE_SOURCES}

@@ -17,10 +17,10 @@ set(MYOCTL_CPP_TESTS
   cpp/sim/test_plant.cpp
   cpp/sim/test_sim_parts.cpp
 )
-include(cpp/gp/tests.cmake OPTIONAL)
-include(cpp/reservoir/tests.cmake OPTIONAL)
-include(cpp/control/tests.cmake OPTIONAL)
-include(cpp/vision/tests.cmake OPTIONAL)
+include(cpp/gp/tests.cmake)
+include(cpp/reservoir/tests.cmake)
+include(cpp/control/tests.cmake)
+include(cpp/vision/tests.cmake)
 
 add_executable(myoctl_tests ${MYOCTL_CPP_TESTS})
 target_link_libraries(myoctl_tests PRIVATE myoctl::myoctl GTest::gtest_main)
@@ -35,6 +35,16 @@ if(MYOCTL_BUILD_PYTHON)
   set_tests_properties(pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;${MYOCTL_TEST_ENV}"
     TIMEOUT 1200)
+  # The package installs where the Python it was built for looks under the
+  # prefix (MYOCTL_PYTHON_INSTALL_DIR's default, bindings/CMakeLists.txt).
+  add_test(NAME python_install_dir
+    COMMAND ${CMAKE_COMMAND}
+      -DMYOCTL_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DSTAGE_DIR=${PROJECT_BINARY_DIR}/stage-python
+      -DLIB_DIR=${CMAKE_INSTALL_LIBDIR}
+      -DPYTHON=${Python_EXECUTABLE}
+      -P ${PROJECT_SOURCE_DIR}/cmake/check_python_install.cmake)
+  set_tests_properties(python_install_dir PROPERTIES TIMEOUT 300)
 endif()
 
 if(MYOCTL_BUILD_EXAMPLES)

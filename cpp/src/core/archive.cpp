@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sstream>
-#include <vector>
+#include <limits>
+#include <type_traits>
 
 namespace myoctl {
 namespace {
@@ -17,57 +17,111 @@ constexpr std::uint64_t kMaxStringBytes = 1u << 20;
 
 enum class Kind : std::uint8_t { kDouble = 1, kInt = 2, kString = 3, kMatrix = 4 };
 
+constexpr bool kHostIsLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+
+// Every number is stored little-endian whatever the host's byte order:
+// integers byte by byte, doubles by their IEEE-754 bit pattern.
 template <typename T>
-void write_pod(std::ostream& out, const T& v) {
-  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+std::uint64_t to_bits(T v) {
+  static_assert(sizeof(T) <= 8 && std::is_trivially_copyable_v<T>);
+  if constexpr (std::is_floating_point_v<T>) {
+    static_assert(sizeof(T) == 8 && std::numeric_limits<T>::is_iec559);
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof(bits));
+    return bits;
+  } else {
+    return static_cast<std::uint64_t>(v);  // two's complement for signed values
+  }
+}
+
+template <typename T>
+T from_bits(std::uint64_t bits) {
+  if constexpr (std::is_floating_point_v<T>) {
+    T v;
+    std::memcpy(&v, &bits, sizeof(v));
+    return v;
+  } else {
+    return static_cast<T>(bits);
+  }
+}
+
+template <typename T>
+void write_le(std::ostream& out, T v) {
+  const std::uint64_t bits = to_bits(v);
+  char bytes[sizeof(T)];
+  for (std::size_t b = 0; b < sizeof(T); ++b) bytes[b] = static_cast<char>((bits >> (8 * b)) & 0xff);
+  out.write(bytes, sizeof(T));
+}
+
+// A block of doubles: one write where the host is little-endian already.
+void write_doubles(std::ostream& out, const double* v, std::size_t n) {
+  if constexpr (kHostIsLittleEndian) {
+    out.write(reinterpret_cast<const char*>(v), static_cast<std::streamsize>(sizeof(double) * n));
+  } else {
+    for (std::size_t k = 0; k < n; ++k) write_le(out, v[k]);
+  }
 }
 
 void write_string(std::ostream& out, const std::string& s) {
-  write_pod(out, static_cast<std::uint64_t>(s.size()));
+  write_le(out, static_cast<std::uint64_t>(s.size()));
   out.write(s.data(), static_cast<std::streamsize>(s.size()));
 }
 
-// Reads from an in-memory copy of the file so every read is bounds-checked.
+// Reads the file front to back, checking every read against its size, so a
+// short or corrupt file is a FormatError and nothing is allocated for a size
+// the file cannot hold.
 class Cursor {
  public:
-  Cursor(std::vector<char> bytes, std::string path) : bytes_(std::move(bytes)), path_(std::move(path)) {}
+  explicit Cursor(const std::string& path) : in_(path, std::ios::binary), path_(path) {
+    if (!in_) throw IoError(path + ": cannot open for reading");
+    in_.seekg(0, std::ios::end);
+    size_ = static_cast<std::size_t>(in_.tellg());
+    in_.seekg(0, std::ios::beg);
+    if (!in_) throw IoError(path + ": cannot read");
+  }
 
   void read(void* dst, std::size_t n) {
-    if (n > bytes_.size() - pos_) {
+    if (n > remaining()) {
       throw FormatError(path_ + ": truncated file (needed " + std::to_string(n) +
                         " more bytes at offset " + std::to_string(pos_) + ")");
     }
-    std::memcpy(dst, bytes_.data() + pos_, n);
+    in_.read(static_cast<char*>(dst), static_cast<std::streamsize>(n));
+    if (!in_) throw IoError(path_ + ": read failed at offset " + std::to_string(pos_));
     pos_ += n;
   }
   template <typename T>
   T pod() {
-    T v;
-    read(&v, sizeof(T));
-    return v;
+    unsigned char bytes[sizeof(T)];
+    read(bytes, sizeof(T));
+    std::uint64_t bits = 0;
+    for (std::size_t b = 0; b < sizeof(T); ++b) bits |= static_cast<std::uint64_t>(bytes[b]) << (8 * b);
+    return from_bits<T>(bits);
+  }
+  void doubles(double* dst, std::size_t n) {
+    if constexpr (kHostIsLittleEndian) {
+      read(dst, sizeof(double) * n);
+    } else {
+      for (std::size_t k = 0; k < n; ++k) dst[k] = pod<double>();
+    }
   }
   std::string string() {
     const auto n = pod<std::uint64_t>();
-    if (n > kMaxStringBytes) throw FormatError(path_ + ": corrupt file (string of " + std::to_string(n) + " bytes)");
+    if (n > kMaxStringBytes || n > remaining()) {
+      throw FormatError(path_ + ": corrupt file (string of " + std::to_string(n) + " bytes at offset " +
+                        std::to_string(pos_) + ")");
+    }
     std::string s(static_cast<std::size_t>(n), '\0');
     read(s.data(), s.size());
     return s;
   }
-  std::size_t remaining() const { return bytes_.size() - pos_; }
+  std::size_t remaining() const { return size_ - pos_; }
   const std::string& path() const { return path_; }
 
  private:
-  std::vector<char> bytes_;
+  std::ifstream in_;
   std::string path_;
-  std::size_t pos_ = 0;
+  std::size_t size_ = 0, pos_ = 0;
 };
-
-Cursor open_cursor(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot open for reading");
-  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return Cursor(std::move(bytes), path);
-}
 
 struct Header {
   std::string type;
@@ -106,28 +160,27 @@ void ArchiveWriter::save(const std::string& path) const {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw IoError(path + ": cannot open for writing");
     out.write(kMagic, sizeof(kMagic));
-    write_pod(out, kFormatVersion);
+    write_le(out, kFormatVersion);
     write_string(out, type_);
-    write_pod(out, type_version_);
-    write_pod(out, static_cast<std::uint64_t>(entries_.size()));
+    write_le(out, type_version_);
+    write_le(out, static_cast<std::uint64_t>(entries_.size()));
     for (const auto& [key, value] : entries_) {
       write_string(out, key);
       if (const auto* d = std::get_if<double>(&value)) {
-        write_pod(out, Kind::kDouble);
-        write_pod(out, *d);
+        write_le(out, Kind::kDouble);
+        write_le(out, *d);
       } else if (const auto* i = std::get_if<std::int64_t>(&value)) {
-        write_pod(out, Kind::kInt);
-        write_pod(out, *i);
+        write_le(out, Kind::kInt);
+        write_le(out, *i);
       } else if (const auto* s = std::get_if<std::string>(&value)) {
-        write_pod(out, Kind::kString);
+        write_le(out, Kind::kString);
         write_string(out, *s);
       } else {
         const auto& m = std::get<Matrix>(value);
-        write_pod(out, Kind::kMatrix);
-        write_pod(out, static_cast<std::int64_t>(m.rows()));
-        write_pod(out, static_cast<std::int64_t>(m.cols()));
-        out.write(reinterpret_cast<const char*>(m.data()),
-                  static_cast<std::streamsize>(sizeof(double) * static_cast<std::size_t>(m.size())));
+        write_le(out, Kind::kMatrix);
+        write_le(out, static_cast<std::int64_t>(m.rows()));
+        write_le(out, static_cast<std::int64_t>(m.cols()));
+        write_doubles(out, m.data(), static_cast<std::size_t>(m.size()));
       }
     }
     out.write(kTrailer, sizeof(kTrailer));
@@ -142,7 +195,7 @@ void ArchiveWriter::save(const std::string& path) const {
 ArchiveReader::ArchiveReader(const std::string& path, const std::string& expected_type,
                              std::uint32_t max_type_version)
     : path_(path) {
-  Cursor c = open_cursor(path);
+  Cursor c(path);
   const Header h = read_header(c);
   if (h.type != expected_type) {
     throw FormatError(path + ": holds a " + h.type + ", expected a " + expected_type);
@@ -169,7 +222,7 @@ ArchiveReader::ArchiveReader(const std::string& path, const std::string& expecte
           throw FormatError(path + ": truncated or corrupt matrix '" + key + "'");
         }
         Matrix m(rows, cols);
-        c.read(m.data(), sizeof(double) * static_cast<std::size_t>(m.size()));
+        c.doubles(m.data(), static_cast<std::size_t>(m.size()));
         entries_[key] = std::move(m);
         break;
       }
@@ -208,7 +261,7 @@ Vector ArchiveReader::get_vector(const std::string& key) const {
 }
 
 std::string archive_type(const std::string& path) {
-  Cursor c = open_cursor(path);
+  Cursor c(path);
   return read_header(c).type;
 }
 

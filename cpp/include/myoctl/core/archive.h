@@ -1,6 +1,7 @@
 // Versioned binary archives: how every learned model is saved and loaded.
 //
-// Layout (little-endian):
+// Layout (every number little-endian on every host; doubles as their
+// IEEE-754 bit pattern, so an archive moves between machines):
 //   "MYOCTLAR"            8-byte magic
 //   u32 format version    (kFormatVersion; the container layout)
 //   str type              the class saved, e.g. "IncrementalGP"
@@ -10,9 +11,12 @@
 // where str = u64 length + bytes and a matrix payload = i64 rows, i64 cols,
 // rows*cols doubles in column-major order.
 //
-// A file that is not an archive, holds another type, has a type version the
-// reader does not support, or ends early raises FormatError naming the file
-// and what was wrong. Failing to open or write a file raises IoError.
+// The reader goes through the file once, front to back, checking each read
+// against the file's size (a corrupt length raises before anything is
+// allocated for it). A file that is not an archive, holds another type, has a
+// type version the reader does not support, or ends early raises FormatError
+// naming the file and what was wrong. Failing to open or write a file raises
+// IoError.
 #pragma once
 
 #include <cstdint>
@@ -83,7 +87,8 @@ class ArchiveReader {
   std::map<std::string, Value> entries_;
 };
 
-// The type stored in the archive at `path` (reads only the header).
+// The type stored in the archive at `path`; reads only the header (the
+// magic, the format version and the type), not the entries.
 std::string archive_type(const std::string& path);
 
 }  // namespace myoctl

@@ -14,6 +14,15 @@
 //    matrix. A Ritz pair (theta, x) is accepted only when its *true* residual
 //    ||W x - theta x|| / (|theta| ||x||) computed with W itself is below
 //    `tolerance`. O(iterations * (nnz + n m^2)) time, O(n m) memory.
+//    Kept rather than Spectra's GenEigsSolver (libspectra-dev 1.0.1; issue
+//    12) because Spectra measured slower here (2 shared cores; ESN-like
+//    matrices with 0.1 n uniform weights per row, fastest of 5 seeded
+//    matrices, 3 runs; Spectra with ncv = krylov_dim 60, nev = n_wanted 20,
+//    the same seeded start and the same true-residual acceptance):
+//    n = 100: 2.5-4.0 ms here vs 3.2-7.4 ms Spectra; n = 600: 22-26 vs
+//    46-69 ms; n = 1000: 52-80 vs 98-142 ms; n = 3000: 460 vs 1900 ms. With
+//    ncv 20, nev 4 Spectra was faster at n = 600 (13 ms) but at n = 3000
+//    converged to an eigenvalue of modulus 10.14521, not the radius 10.14605.
 //  - kAuto: kDense for n <= dense_max_size, kArnoldi otherwise; if Arnoldi
 //    does not converge, falls back to kDense when n <= 3000 and otherwise
 //    throws std::runtime_error (never returns an unconverged value).

@@ -5,6 +5,10 @@ option(MYOCTL_BUILD_PYTHON "Build the Python bindings (myoctl._core)" OFF)
 option(MYOCTL_BUILD_TESTS "Build the GoogleTest suite and register the pytest suite with ctest" OFF)
 option(MYOCTL_BUILD_EXAMPLES "Build and test cpp/examples against a staging install" OFF)
 option(MYOCTL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# The C++ timing helpers of benchmarks/gp_bench.py (myoctl._bench, needs
+# MYOCTL_BUILD_PYTHON): built into the build tree's package, never installed;
+# on with the tests, which run the benchmarks on a short setting.
+option(MYOCTL_BUILD_BENCHMARKS "Build the benchmark module myoctl._bench (not installed)" ${MYOCTL_BUILD_TESTS})
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -20,7 +20,7 @@ One run measures, on the same machine:
   in the speed table's setting and on an ill-conditioned robot-like stream
   (smooth trajectory, noise_var = 1e-6).
 
-Every per-call time is measured in C++ (myoctl._core.gp._bench, monotonic
+Every per-call time is measured in C++ (myoctl._bench, monotonic
 clock, GIL released) and reported as the median over the calls, with the
 minimum; the machine is shared, so the load average is recorded too.
 Results go to benchmarks/results/gp.json and a table is printed.
@@ -47,7 +47,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from machine_info import machine  # noqa: E402
 import myoctl
 from myoctl import gp
-from myoctl._core.gp import _bench
+try:
+    from myoctl import _bench  # the build tree's benchmark module (bindings/bench.cpp)
+except ImportError as e:  # an installed package has no benchmark module
+    raise SystemExit(f"gp_bench.py needs myoctl._bench: build with -DMYOCTL_BUILD_BENCHMARKS=ON and run with "
+                     f"PYTHONPATH=<build>/python ({e})")
 
 HERE = Path(__file__).resolve().parent
 D, M = 20, 12

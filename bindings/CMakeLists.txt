@@ -38,6 +38,12 @@ target_compile_options(_core PRIVATE -Wall -Wextra $<$<BOOL:${MYOCTL_WARNINGS_AS
 # In the build tree the package is assembled under <build>/python/myoctl so
 # ctest's pytest run imports it from there.
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/myoctl)
+if(MYOCTL_BUILD_BENCHMARKS)
+  pybind11_add_module(_bench bench.cpp)
+  target_link_libraries(_bench PRIVATE myoctl::myoctl)
+  target_compile_options(_bench PRIVATE -Wall -Wextra $<$<BOOL:${MYOCTL_WARNINGS_AS_ERRORS}>:-Werror>)
+  set_target_properties(_bench PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/myoctl)
+endif()
 add_custom_target(myoctl_python_tree ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/python/myoctl ${PROJECT_BINARY_DIR}/python/myoctl
   COMMENT "Assembling the Python package in the build tree")

@@ -5,13 +5,12 @@
 // a float64 array in Fortran order is used in place, anything else (C order,
 // other dtypes) is copied once into a temporary. Every returned array is a
 // copy owned by Python. Long calls (fit, refactor, fit_hyperparameters,
-// select_subset, predict_batch, the timing helpers) release the GIL; a model
+// select_subset, predict_batch) release the GIL; a model
 // must still not be used from two threads at once.
 #include <optional>
 
 #include "bindings.h"
 #include "myoctl/core/errors.h"
-#include "myoctl/core/timer.h"
 #include "myoctl/gp/gaussian_process.h"
 #include "myoctl/gp/hyperparameters.h"
 #include "myoctl/gp/incremental_gp.h"
@@ -516,108 +515,12 @@ Returns
     Distinct, ascending.)");
 }
 
-// Timing helpers for benchmarks/gp_bench.py: every measurement is taken in
-// C++ with a monotonic clock, per call, with the GIL released.
-void bind_bench(py::module_& m) {
-  m.def(
-      "memory_pass",
-      [](Index n_doubles, int repeats) {
-        check_at_least("n_doubles", n_doubles, 1);
-        Vector buf = Vector::Random(n_doubles);
-        double best_read = 1e300, best_rw = 1e300, sink = 0.0;
-        {
-          py::gil_scoped_release release;
-          for (int r = 0; r < repeats; ++r) {
-            Timer t;
-            sink += buf.sum();
-            best_read = std::min(best_read, t.seconds());
-            t.restart();
-            buf *= 1.0000001;
-            best_rw = std::min(best_rw, t.seconds());
-          }
-        }
-        return py::make_tuple(best_read, best_rw, sink);
-      },
-      "n_doubles"_a, "repeats"_a = 10,
-      "Best-of-repeats seconds for one read pass and one read+write pass over n_doubles doubles.");
-
-  m.def(
-      "time_add",
-      [](IncrementalGP& g, const MatrixRef& X, const MatrixRef& Y) {
-        check_shape("Y", Y, X.rows(), -1);
-        Vector t(X.rows()), x(X.cols()), y(Y.cols());
-        py::gil_scoped_release release;
-        for (Index i = 0; i < X.rows(); ++i) {
-          x = X.row(i).transpose();
-          y = Y.row(i).transpose();
-          Timer timer;
-          g.add(x, y);
-          t[i] = timer.seconds();
-          g.remove(g.size() - 1);
-        }
-        return t;
-      },
-      "gp"_a, "X"_a, "Y"_a, "Seconds of each add() (each followed by an untimed remove of the new slot).");
-
-  m.def(
-      "time_update",
-      [](OnlineRegressor& model, const MatrixRef& X, const MatrixRef& Y) {
-        check_shape("Y", Y, X.rows(), -1);
-        Vector t(X.rows()), x(X.cols()), y(Y.cols());
-        py::gil_scoped_release release;
-        for (Index i = 0; i < X.rows(); ++i) {
-          x = X.row(i).transpose();
-          y = Y.row(i).transpose();
-          Timer timer;
-          model.update(x, y);
-          t[i] = timer.seconds();
-        }
-        return t;
-      },
-      "model"_a, "X"_a, "Y"_a, "Seconds of each update() (for a full IncrementalGP: a replace).");
-
-  m.def(
-      "time_predict",
-      [](OnlineRegressor& model, const MatrixRef& X) {
-        check_shape("X", X, -1, model.n_inputs());
-        Vector t(X.rows()), x(X.cols()), mean(model.n_outputs());
-        double sink = 0.0;
-        py::gil_scoped_release release;
-        for (Index i = 0; i < X.rows(); ++i) {
-          x = X.row(i).transpose();
-          Timer timer;
-          sink += model.predict_into(x, mean);
-          t[i] = timer.seconds();
-        }
-        t[0] += 0.0 * sink;
-        return t;
-      },
-      "model"_a, "X"_a, "Seconds of each allocation-free prediction (mean and variance).");
-
-  m.def(
-      "time_refit",
-      [](const Kernel& kernel, const MatrixRef& X, const MatrixRef& Y, int repeats) {
-        Vector t(repeats);
-        py::gil_scoped_release release;
-        for (int r = 0; r < repeats; ++r) {
-          GaussianProcess g(kernel);
-          Timer timer;
-          g.fit(X, Y);
-          t[r] = timer.seconds();
-        }
-        return t;
-      },
-      "kernel"_a, "X"_a, "Y"_a, "repeats"_a = 3, "Seconds of each from-scratch GaussianProcess.fit (Cholesky).");
-}
-
 }  // namespace
 
 void bind_gp(py::module_& m) {
   bind_kernels(m);
   bind_models(m);
   bind_fitting(m);
-  py::module_ bench = m.def_submodule("_bench", "C++ timing helpers for benchmarks/gp_bench.py (private)");
-  bind_bench(bench);
 }
 
 }  // namespace myoctl::bindings

@@ -12,4 +12,6 @@ site.addsitedir(sysconfig.get_path('platlib', 'posix_prefix', vars={'base': stag
 import myoctl
 assert myoctl.__file__.startswith(stage), myoctl.__file__
 assert 'incremental_gp' in myoctl.registered_regressors()
+import importlib.util
+assert importlib.util.find_spec('myoctl._bench') is None, 'the benchmark module must not be installed'
 print('imported', myoctl.__file__)" ${STAGE_DIR})

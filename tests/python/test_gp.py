@@ -326,12 +326,24 @@ def test_package_exports():
         assert getattr(gp, name) is getattr(_core.gp, name)
 
 
+def test_benchmark_module_is_apart_from_the_production_module():
+    assert not hasattr(_core.gp, "_bench")
+    _bench = pytest.importorskip("myoctl._bench", reason="the benchmark module is built into the build tree only")
+    # time_predict times any online regressor through the interface (a PC-ESN too).
+    model = myoctl.make_regressor("pcesn", 3, 2, n_units=20)
+    t = _bench.time_predict(model, np.random.default_rng(0).uniform(-1, 1, size=(5, 3)))
+    assert t.shape == (5,) and (t >= 0).all()
+    with pytest.raises(ValueError, match="X"):
+        _bench.time_predict(model, np.zeros((2, 4)))
+
+
 def test_benchmark_runs_on_a_short_setting(tmp_path):
     # benchmarks/gp_bench.py --quick, so the benchmark cannot rot.
     import importlib.util
     import pathlib
 
     pytest.importorskip("sklearn")
+    pytest.importorskip("myoctl._bench", reason="the benchmark module is built into the build tree only")
     script = pathlib.Path(__file__).resolve().parents[2] / "benchmarks" / "gp_bench.py"
     spec = importlib.util.spec_from_file_location("gp_bench", script)
     bench = importlib.util.module_from_spec(spec)

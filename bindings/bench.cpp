@@ -1,0 +1,120 @@
+// myoctl._bench: C++ timing helpers for benchmarks/gp_bench.py, a module of
+// its own so the production module myoctl._core carries no benchmark code.
+// Built with MYOCTL_BUILD_BENCHMARKS into the build tree's package, never
+// installed. Every measurement is taken in C++ with a monotonic clock, per
+// call, with the GIL released; the models come from myoctl._core (imported
+// first, so their types are known here).
+#include <algorithm>
+
+#include "bindings.h"
+#include "myoctl/core/errors.h"
+#include "myoctl/core/online_regressor.h"
+#include "myoctl/core/timer.h"
+#include "myoctl/gp/gaussian_process.h"
+#include "myoctl/gp/incremental_gp.h"
+#include "myoctl/gp/kernel.h"
+
+namespace myoctl::bindings {
+namespace {
+
+using namespace myoctl::gp;
+using namespace pybind11::literals;
+
+// Seconds of timed(x_i, y_i) for each row pair of X and Y, each followed by
+// an untimed after(); the GIL is released throughout.
+template <class Timed, class After>
+Vector time_rows(const MatrixRef& X, const MatrixRef& Y, Timed timed, After after) {
+  check_shape("Y", Y, X.rows(), -1);
+  Vector t(X.rows()), x(X.cols()), y(Y.cols());
+  py::gil_scoped_release release;
+  for (Index i = 0; i < X.rows(); ++i) {
+    x = X.row(i).transpose();
+    y = Y.row(i).transpose();
+    Timer timer;
+    timed(x, y);
+    t[i] = timer.seconds();
+    after();
+  }
+  return t;
+}
+
+void bind_gp_timing(py::module_& m) {
+  m.def(
+      "memory_pass",
+      [](Index n_doubles, int repeats) {
+        check_at_least("n_doubles", n_doubles, 1);
+        Vector buf = Vector::Random(n_doubles);
+        double best_read = 1e300, best_rw = 1e300, sink = 0.0;
+        {
+          py::gil_scoped_release release;
+          for (int r = 0; r < repeats; ++r) {
+            Timer t;
+            sink += buf.sum();
+            best_read = std::min(best_read, t.seconds());
+            t.restart();
+            buf *= 1.0000001;
+            best_rw = std::min(best_rw, t.seconds());
+          }
+        }
+        return py::make_tuple(best_read, best_rw, sink);
+      },
+      "n_doubles"_a, "repeats"_a = 10,
+      "Best-of-repeats seconds for one read pass and one read+write pass over n_doubles doubles.");
+
+  m.def(
+      "time_add",
+      [](IncrementalGP& g, const MatrixRef& X, const MatrixRef& Y) {
+        return time_rows(X, Y, [&g](const Vector& x, const Vector& y) { g.add(x, y); },
+                         [&g] { g.remove(g.size() - 1); });
+      },
+      "gp"_a, "X"_a, "Y"_a, "Seconds of each add() (each followed by an untimed remove of the new slot).");
+
+  m.def(
+      "time_update",
+      [](OnlineRegressor& model, const MatrixRef& X, const MatrixRef& Y) {
+        return time_rows(X, Y, [&model](const Vector& x, const Vector& y) { model.update(x, y); }, [] {});
+      },
+      "model"_a, "X"_a, "Y"_a, "Seconds of each update() (for a full IncrementalGP: a replace).");
+
+  m.def(
+      "time_predict",
+      [](OnlineRegressor& model, const MatrixRef& X) {
+        check_shape("X", X, -1, model.n_inputs());
+        Vector t(X.rows()), x(X.cols()), mean(model.n_outputs());
+        double sink = 0.0;
+        py::gil_scoped_release release;
+        for (Index i = 0; i < X.rows(); ++i) {
+          x = X.row(i).transpose();
+          Timer timer;
+          sink += model.predict_into(x, mean);
+          t[i] = timer.seconds();
+        }
+        t[0] += 0.0 * sink;
+        return t;
+      },
+      "model"_a, "X"_a, "Seconds of each allocation-free prediction (mean and variance).");
+
+  m.def(
+      "time_refit",
+      [](const Kernel& kernel, const MatrixRef& X, const MatrixRef& Y, int repeats) {
+        Vector t(repeats);
+        py::gil_scoped_release release;
+        for (int r = 0; r < repeats; ++r) {
+          GaussianProcess g(kernel);
+          Timer timer;
+          g.fit(X, Y);
+          t[r] = timer.seconds();
+        }
+        return t;
+      },
+      "kernel"_a, "X"_a, "Y"_a, "repeats"_a = 3, "Seconds of each from-scratch GaussianProcess.fit (Cholesky).");
+}
+
+}  // namespace
+}  // namespace myoctl::bindings
+
+PYBIND11_MODULE(_bench, m) {
+  m.doc() = "C++ timing helpers for benchmarks/gp_bench.py (private; not installed)";
+  pybind11::module_::import("myoctl._core");
+  myoctl::bindings::bind_gp_timing(m);
+}

@@ -11,11 +11,16 @@
 namespace myoctl::control {
 namespace {
 
-TEST(ExplorationNoise, HeldForHoldStepsOnASubsetThenRedrawn) {
+ExplorationNoiseConfig noise_config(double stddev, int hold_steps, double fraction) {
   ExplorationNoiseConfig c;
-  c.stddev = 0.2;
-  c.hold_steps = 4;
-  c.fraction = 0.5;
+  c.stddev = stddev;
+  c.hold_steps = hold_steps;
+  c.fraction = fraction;
+  return c;
+}
+
+TEST(ExplorationNoise, HeldForHoldStepsOnASubsetThenRedrawn) {
+  const ExplorationNoiseConfig c = noise_config(0.2, 4, 0.5);
   ExplorationNoise noise(6, c, 3);
   Vector first = noise.next();
   EXPECT_EQ((first.array() != 0.0).count(), 3);
@@ -24,10 +29,7 @@ TEST(ExplorationNoise, HeldForHoldStepsOnASubsetThenRedrawn) {
 }
 
 TEST(ExplorationNoise, SameSeedSameNoiseAndStatisticsMatchStddev) {
-  ExplorationNoiseConfig c;
-  c.stddev = 0.3;
-  c.hold_steps = 1;
-  c.fraction = 1.0;
+  const ExplorationNoiseConfig c = noise_config(0.3, 1, 1.0);
   ExplorationNoise a(2, c, 11), b(2, c, 11);
   double sum2 = 0;
   const int n = 20000;
@@ -61,10 +63,7 @@ TEST(ExplorationNoise, DrawsAreBitIdenticalToFreshPermutationsPerDraw) {
   for (std::uint64_t seed : {0ULL, 3ULL, 42ULL, 0x9e3779b97f4a7c15ULL}) {
     for (Index n : {1, 4, 7, 12}) {
       for (double fraction : {0.3, 0.5, 1.0}) {
-        ExplorationNoiseConfig c;
-        c.stddev = 0.2;
-        c.hold_steps = 3;
-        c.fraction = fraction;
+        const ExplorationNoiseConfig c = noise_config(0.2, 3, fraction);
         ExplorationNoise noise(n, c, seed);
         const std::vector<Vector> expected = release01_noise(n, c, seed, 30);
         for (int t = 0; t < 30; ++t) {
@@ -78,10 +77,7 @@ TEST(ExplorationNoise, DrawsAreBitIdenticalToFreshPermutationsPerDraw) {
 
 TEST(ExplorationNoise, MatchesTheValuesMyoctl01Drew) {
   // Printed with %.17g by myoctl 0.1 (7 commands, seed 42, hold 2, fraction 0.5).
-  ExplorationNoiseConfig c;
-  c.stddev = 0.2;
-  c.hold_steps = 2;
-  c.fraction = 0.5;
+  const ExplorationNoiseConfig c = noise_config(0.2, 2, 0.5);
   ExplorationNoise noise(7, c, 42);
   const double golden[3][7] = {
       {0, -0.14689120700838385, 0, -0.24836189648780041, 0.15084295967629391, 0.20475182354488367, 0},

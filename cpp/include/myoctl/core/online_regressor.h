@@ -38,8 +38,8 @@ class OnlineRegressor {
   // Prediction at x (dim n_inputs): writes the mean into `mean` (dim
   // n_outputs) and returns the predictive variance (>= 0; 0 for a model
   // without one). Never allocates; a wrong size of x or mean, or NaN/Inf
-  // in x, raises std::invalid_argument. Not const: a recurrent model (PCESN) advances its
-  // internal state on every call, as on a stream.
+  // in x, raises std::invalid_argument. Not const: a recurrent model
+  // (PCESN) advances its internal state on every call, as on a stream.
   virtual double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) = 0;
 
   // predict_into() into a new Prediction (allocates its mean).

@@ -5,6 +5,10 @@ option(MYOCTL_BUILD_PYTHON "Build the Python bindings (myoctl._core)" OFF)
 option(MYOCTL_BUILD_TESTS "Build the GoogleTest suite and register the pytest suite with ctest" OFF)
 option(MYOCTL_BUILD_EXAMPLES "Build and test cpp/examples against a staging install" OFF)
 option(MYOCTL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# The C++ timing helpers of benchmarks/gp_bench.py (myoctl._bench, needs
+# MYOCTL_BUILD_PYTHON): built into the build tree's package, never installed;
+# on with the tests, which run the benchmarks on a short setting.
+option(MYOCTL_BUILD_BENCHMARKS "Build the benchmark module myoctl._bench (not installed)" ${MYOCTL_BUILD_TESTS})
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -38,16 +42,12 @@ if(SKBUILD)
   # A wheel: everything lives in the package directory myoctl/ of site-packages.
   set(MYOCTL_LIB_DIR myoctl)
   set(MYOCTL_MODELS_DIR myoctl/models)
-  set(MYOCTL_PYTHON_DIR .)
 else()
   set(MYOCTL_LIB_DIR ${CMAKE_INSTALL_LIBDIR})
   set(MYOCTL_MODELS_DIR ${CMAKE_INSTALL_DATADIR}/myoctl/models)
-  # Where `cmake --install` puts the Python package; Debian's rules set this
-  # to its dist-packages directory.
-  set(MYOCTL_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
-      "Install directory of the Python package, relative to the prefix")
-  set(MYOCTL_PYTHON_DIR ${MYOCTL_PYTHON_INSTALL_DIR})
 endif()
+# The Python package's directory (MYOCTL_PYTHON_INSTALL_DIR) is set in
+# bindings/CMakeLists.txt from the Python found there.
 # The library finds its bundled models relative to its own file.
 file(RELATIVE_PATH MYOCTL_MODELS_RELDIR "/root/${MYOCTL_LIB_DIR}" "/root/${MYOCTL_MODELS_DIR}")
 

@@ -3,6 +3,7 @@ set(MYOCTL_CORE_SOURCES
   src/core/archive.cpp
   src/core/errors.cpp
   src/core/online_regressor.cpp
+  src/core/regressor_options.cpp
   src/core/rng.cpp
   src/core/version.cpp
 )
@@ -17,10 +18,10 @@ set(MYOCTL_SIM_SOURCES
   src/sim/plant_description.cpp
   src/sim/sensor_noise.cpp
 )
-include(src/gp/sources.cmake OPTIONAL)
-include(src/reservoir/sources.cmake OPTIONAL)
-include(src/vision/sources.cmake OPTIONAL)
-include(src/control/sources.cmake OPTIONAL)
+include(src/gp/sources.cmake)
+include(src/reservoir/sources.cmake)
+include(src/vision/sources.cmake)
+include(src/control/sources.cmake)
 
 add_library(myoctl SHARED
   ${MYOCTL_CORE_SOURCES}

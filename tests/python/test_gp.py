@@ -289,13 +289,13 @@ def test_bad_input_is_a_value_error_naming_the_argument():
 
 def test_online_models_are_in_the_registry():
     assert {"incremental_gp", "local_gp_set", "ssgpr"} <= set(_core.registered_regressors())
-    m = _core.make_regressor("incremental_gp", 3, 2, {"max_points": 20, "cholesky": 1})
+    m = _core.make_regressor("incremental_gp", 3, 2, max_points=20, mode="cholesky")
     assert isinstance(m, gp.IncrementalGP) and isinstance(m, _core.OnlineRegressor)
     assert m.max_points == 20 and m.mode == "cholesky" and m.n_inputs == 3
     assert isinstance(_core.make_regressor("local_gp_set", 2, 1), gp.LocalGPSet)
-    assert isinstance(_core.make_regressor("ssgpr", 2, 1, {"n_features": 10}), gp.SSGPR)
+    assert isinstance(_core.make_regressor("ssgpr", 2, 1, n_features=10), gp.SSGPR)
     with pytest.raises(ValueError, match="unknown option 'max_pts'"):
-        _core.make_regressor("incremental_gp", 3, 2, {"max_pts": 20})
+        _core.make_regressor("incremental_gp", 3, 2, max_pts=20)
 
 
 def test_long_calls_release_the_gil():
@@ -326,12 +326,24 @@ def test_package_exports():
         assert getattr(gp, name) is getattr(_core.gp, name)
 
 
+def test_benchmark_module_is_apart_from_the_production_module():
+    assert not hasattr(_core.gp, "_bench")
+    _bench = pytest.importorskip("myoctl._bench", reason="the benchmark module is built into the build tree only")
+    # time_predict times any online regressor through the interface (a PC-ESN too).
+    model = myoctl.make_regressor("pcesn", 3, 2, n_units=20)
+    t = _bench.time_predict(model, np.random.default_rng(0).uniform(-1, 1, size=(5, 3)))
+    assert t.shape == (5,) and (t >= 0).all()
+    with pytest.raises(ValueError, match="X"):
+        _bench.time_predict(model, np.zeros((2, 4)))
+
+
 def test_benchmark_runs_on_a_short_setting(tmp_path):
     # benchmarks/gp_bench.py --quick, so the benchmark cannot rot.
     import importlib.util
     import pathlib
 
     pytest.importorskip("sklearn")
+    pytest.importorskip("myoctl._bench", reason="the benchmark module is built into the build tree only")
     script = pathlib.Path(__file__).resolve().parents[2] / "benchmarks" / "gp_bench.py"
     spec = importlib.util.spec_from_file_location("gp_bench", script)
     bench = importlib.util.module_from_spec(spec)

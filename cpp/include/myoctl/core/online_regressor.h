@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "myoctl/core/regressor_options.h"
 #include "myoctl/core/types.h"
 
 namespace myoctl {
@@ -34,9 +35,15 @@ class OnlineRegressor {
   // std::invalid_argument and leave the model unchanged.
   virtual void update(const VectorRef& x, const VectorRef& y) = 0;
 
-  // Prediction at x (dim n_inputs). Not const: a recurrent model (PCESN)
-  // advances its internal state on every call, as on a stream.
-  virtual Prediction predict(const VectorRef& x) = 0;
+  // Prediction at x (dim n_inputs): writes the mean into `mean` (dim
+  // n_outputs) and returns the predictive variance (>= 0; 0 for a model
+  // without one). Never allocates; a wrong size of x or mean, or NaN/Inf
+  // in x, raises std::invalid_argument. Not const: a recurrent model
+  // (PCESN) advances its internal state on every call, as on a stream.
+  virtual double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) = 0;
+
+  // predict_into() into a new Prediction (allocates its mean).
+  Prediction predict(const VectorRef& x);
 
   // Saves the learned state (see archive.h); load with load_regressor().
   virtual void save(const std::string& path) const = 0;
@@ -45,9 +52,8 @@ class OnlineRegressor {
   virtual std::string name() const = 0;
 };
 
-// Options for a factory: name -> value. Each factory rejects unknown names.
-using RegressorOptions = std::map<std::string, double>;
-
+// A factory reads its options with a RegressorOptionReader
+// (regressor_options.h), which rejects unknown names and wrong types.
 using RegressorFactory = std::function<std::unique_ptr<OnlineRegressor>(
     Index n_inputs, Index n_outputs, const RegressorOptions& options)>;
 using RegressorLoader =
@@ -68,12 +74,5 @@ std::unique_ptr<OnlineRegressor> load_regressor(const std::string& path);
 
 // Names of the registered models, sorted.
 std::vector<std::string> registered_regressors();
-
-// Reads option `key` from `options`, or `fallback` when absent.
-double option_or(const RegressorOptions& options, const std::string& key, double fallback);
-
-// Throws std::invalid_argument naming any key of `options` not in `allowed`.
-void check_option_names(const std::string& model, const RegressorOptions& options,
-                        const std::vector<std::string>& allowed);
 
 }  // namespace myoctl

@@ -283,7 +283,7 @@ n_inputs : int
       .def(py::init([](const Kernel& kernel, Index max_points, Index n_outputs, const std::string& drop,
                        const std::string& mode, Index refactor_every, double check_tolerance, double variance_floor,
                        Index n_inputs) {
-             IncrementalGPSettings s;
+             IncrementalGPConfig s;
              s.max_points = max_points;
              s.n_outputs = n_outputs;
              s.drop = parse_drop_policy("drop", drop);
@@ -295,9 +295,9 @@ n_inputs : int
              return std::make_unique<IncrementalGP>(kernel, s);
            }),
            "kernel"_a, "max_points"_a, "n_outputs"_a = 1, "drop"_a = "oldest", "mode"_a = "inverse",
-           "refactor_every"_a = IncrementalGPSettings{}.refactor_every,
-           "check_tolerance"_a = IncrementalGPSettings{}.check_tolerance,
-           "variance_floor"_a = IncrementalGPSettings{}.variance_floor, "n_inputs"_a = 0)
+           "refactor_every"_a = IncrementalGPConfig{}.refactor_every,
+           "check_tolerance"_a = IncrementalGPConfig{}.check_tolerance,
+           "variance_floor"_a = IncrementalGPConfig{}.variance_floor, "n_inputs"_a = 0)
       .def("add", &IncrementalGP::add, "x"_a, "y"_a,
            "Append (x (D,), y (M,)) as slot size. O(N²). RuntimeError when full.")
       .def("replace", &IncrementalGP::replace, "i"_a, "x"_a, "y"_a, "Replace the point in slot i by (x, y). O(N²).")
@@ -347,7 +347,7 @@ drop, mode, refactor_every, check_tolerance, variance_floor, n_inputs
       .def(py::init([](const Kernel& kernel, Index max_models, Index max_points_per_model, double min_closeness,
                        Index n_pred, Index n_outputs, const std::string& drop, const std::string& mode,
                        Index refactor_every, double check_tolerance, double variance_floor, Index n_inputs) {
-             LocalGPSetSettings s;
+             LocalGPSetConfig s;
              s.max_models = max_models;
              s.max_points_per_model = max_points_per_model;
              s.min_closeness = min_closeness;
@@ -361,13 +361,13 @@ drop, mode, refactor_every, check_tolerance, variance_floor, n_inputs
              s.n_inputs = n_inputs;
              return std::make_unique<LocalGPSet>(kernel, s);
            }),
-           "kernel"_a, "max_models"_a = LocalGPSetSettings{}.max_models,
-           "max_points_per_model"_a = LocalGPSetSettings{}.max_points_per_model,
-           "min_closeness"_a = LocalGPSetSettings{}.min_closeness, "n_pred"_a = LocalGPSetSettings{}.n_pred,
+           "kernel"_a, "max_models"_a = LocalGPSetConfig{}.max_models,
+           "max_points_per_model"_a = LocalGPSetConfig{}.max_points_per_model,
+           "min_closeness"_a = LocalGPSetConfig{}.min_closeness, "n_pred"_a = LocalGPSetConfig{}.n_pred,
            "n_outputs"_a = 1, "drop"_a = "oldest", "mode"_a = "inverse",
-           "refactor_every"_a = LocalGPSetSettings{}.refactor_every,
-           "check_tolerance"_a = LocalGPSetSettings{}.check_tolerance,
-           "variance_floor"_a = LocalGPSetSettings{}.variance_floor, "n_inputs"_a = 0)
+           "refactor_every"_a = LocalGPSetConfig{}.refactor_every,
+           "check_tolerance"_a = LocalGPSetConfig{}.check_tolerance,
+           "variance_floor"_a = LocalGPSetConfig{}.variance_floor, "n_inputs"_a = 0)
       .def("predict", &LocalGPSet::predict, "x"_a, kPredictDoc)
       .def(
           "predict_batch", [](const LocalGPSet& g, const MatrixRef& X) { return predict_rows(g, X); }, "X"_a,
@@ -398,7 +398,7 @@ n_outputs : int
 variance_floor : float)")
       .def(py::init([](Index n_features, const SEKernel& kernel, std::uint64_t seed, Index n_outputs,
                        double variance_floor) {
-             SSGPRSettings s;
+             SSGPRConfig s;
              s.n_features = n_features;
              s.seed = seed;
              s.n_outputs = n_outputs;
@@ -449,7 +449,7 @@ grad : (n_params,) ndarray
       "fit_hyperparameters",
       [](const MatrixRef& X, const MatrixRef& Y, const Kernel& kernel0, int restarts, std::uint64_t seed,
          const py::object& lower, const py::object& upper, int max_evaluations) {
-        HyperparameterFitSettings s;
+        HyperparameterFitConfig s;
         s.restarts = restarts;
         s.seed = seed;
         s.lower = as_vector(lower, "lower");

@@ -555,7 +555,7 @@ void bind_reservoir(py::module_& m) {
       "spectral_radius",
       [](const MatrixRef& W, const std::string& method) {
         if (W.rows() != W.cols()) throw_argument_error("W", "must be square");
-        SpectralRadiusOptions o;
+        SpectralRadiusConfig o;
         if (method == "auto") {
           o.method = SpectralMethod::kAuto;
         } else if (method == "dense") {

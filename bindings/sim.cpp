@@ -26,36 +26,36 @@ void bind_model_files(py::module_& m) {
   m.def("mujoco_version", &mujoco_version, "Version of the MuJoCo library in use.");
 }
 
-// PamParams and the static PAM force law (pam.h).
+// PamConfig and the static PAM force law (pam.h).
 void bind_pam_params(py::module_& m) {
-  py::class_<PamParams>(m, "PamParams", R"doc(
+  py::class_<PamConfig>(m, "PamConfig", R"doc(
 Parameters of one McKibben pneumatic artificial muscle (see ``pam_static_force``).
 
 Attributes are in SI units except pressures (bar, gauge) and the braid angle
 (rad here; degrees in the MJCF text ``braid_angle_deg``).
 )doc")
       .def(py::init<>())
-      .def_readwrite("radius", &PamParams::radius, "bladder radius r0 at rest length, m")
-      .def_readwrite("braid_angle", &PamParams::braid_angle, "braid angle theta0 at rest length, rad")
-      .def_readwrite("rest_length", &PamParams::rest_length, "rest length L0, m")
-      .def_readwrite("tondu_k", &PamParams::tondu_k, "Tondu & Lopez end-effect factor k (>= 1)")
-      .def_readwrite("home_contraction", &PamParams::home_contraction, "contraction at the home posture")
-      .def_readwrite("damping", &PamParams::damping, "viscous term, N s/m")
-      .def_readwrite("friction", &PamParams::friction, "Coulomb friction at zero pressure, N")
-      .def_readwrite("friction_per_bar", &PamParams::friction_per_bar, "growth of the friction, N/bar")
-      .def_readwrite("presliding", &PamParams::presliding, "Dahl pre-sliding displacement, m")
-      .def_readwrite("passive_stiffness", &PamParams::passive_stiffness, "stretch below rest length, N per unit strain")
-      .def_readwrite("p_max", &PamParams::p_max, "pressure limit, bar")
-      .def_readwrite("lag_inflate", &PamParams::lag_inflate, "pressure time constant while filling, s")
-      .def_readwrite("lag_deflate", &PamParams::lag_deflate, "pressure time constant while venting, s")
-      .def_readwrite("valve_dead_time", &PamParams::valve_dead_time, "valve and tube dead time, s");
+      .def_readwrite("radius", &PamConfig::radius, "bladder radius r0 at rest length, m")
+      .def_readwrite("braid_angle", &PamConfig::braid_angle, "braid angle theta0 at rest length, rad")
+      .def_readwrite("rest_length", &PamConfig::rest_length, "rest length L0, m")
+      .def_readwrite("tondu_k", &PamConfig::tondu_k, "Tondu & Lopez end-effect factor k (>= 1)")
+      .def_readwrite("home_contraction", &PamConfig::home_contraction, "contraction at the home posture")
+      .def_readwrite("damping", &PamConfig::damping, "viscous term, N s/m")
+      .def_readwrite("friction", &PamConfig::friction, "Coulomb friction at zero pressure, N")
+      .def_readwrite("friction_per_bar", &PamConfig::friction_per_bar, "growth of the friction, N/bar")
+      .def_readwrite("presliding", &PamConfig::presliding, "Dahl pre-sliding displacement, m")
+      .def_readwrite("passive_stiffness", &PamConfig::passive_stiffness, "stretch below rest length, N per unit strain")
+      .def_readwrite("p_max", &PamConfig::p_max, "pressure limit, bar")
+      .def_readwrite("lag_inflate", &PamConfig::lag_inflate, "pressure time constant while filling, s")
+      .def_readwrite("lag_deflate", &PamConfig::lag_deflate, "pressure time constant while venting, s")
+      .def_readwrite("valve_dead_time", &PamConfig::valve_dead_time, "valve and tube dead time, s");
   m.def("pam_static_force", &pam_static_force, py::arg("params"), py::arg("pressure_bar"), py::arg("contraction"),
         R"doc(
 Static McKibben force (Chou & Hannaford 1996 with Tondu & Lopez's factor k).
 
 Parameters
 ----------
-params : PamParams
+params : PamConfig
 pressure_bar : float
     Gauge pressure, bar (negative counts as 0).
 contraction : float
@@ -200,7 +200,7 @@ void def_description_properties(py::class_<T>& c) {
       .def_property_readonly("n_joints", &T::n_joints)
       .def_property_readonly("n_pams", &T::n_pams)
       .def_property_readonly("pam_commands", &T::pam_commands, "command index of each PAM")
-      .def("pam_params", &T::pam_params, py::arg("i"), "PamParams of PAM i (0 <= i < n_pams).")
+      .def("pam_params", &T::pam_params, py::arg("i"), "PamConfig of PAM i (0 <= i < n_pams).")
       .def_property_readonly("stated_workspace", &T::stated_workspace,
                              "(3,) workspace extent the model states for its workspace marker, m")
       .def_property_readonly("workspace_marker", &T::workspace_marker, "index of that marker")

@@ -159,11 +159,11 @@ py::dict observed_dict(const vision::ObservedMarker& o) {
   return d;
 }
 
-vision::DetectorSettings detector_settings(double decimate, double sigma, int threads, bool refine_edges,
+vision::DetectorConfig detector_settings(double decimate, double sigma, int threads, bool refine_edges,
                                            double decode_sharpening, int max_hamming, bool refine_corners,
                                            double min_decision_margin, double ambiguity_ratio,
                                            double ambiguity_pixels) {
-  vision::DetectorSettings s;
+  vision::DetectorConfig s;
   s.refine_corners = refine_corners;
   s.decimate = decimate;
   s.sigma = sigma;
@@ -411,7 +411,7 @@ look along -z with y up, so ``R_cv = R_mujoco @ diag(1, -1, -1)``.
 )doc")
       .def(py::init([](sim::Plant& plant, int width, int height, const std::string& backend, bool show_sites,
                        int samples, bool shadows, bool reflections) {
-             RenderSettings settings;
+             RenderConfig settings;
              settings.show_sites = show_sites;
              settings.samples = samples;
              settings.shadows = shadows;
@@ -568,19 +568,19 @@ ambiguous : bool
       });
 }
 
-// DetectorSettings (apriltag_tracker.h).
-void bind_detector_settings(py::module_& m) {
-  py::class_<DetectorSettings>(m, "DetectorSettings", "libapriltag's detector parameters (see AprilTagTracker).")
-      .def_readonly("decimate", &DetectorSettings::decimate)
-      .def_readonly("sigma", &DetectorSettings::sigma)
-      .def_readonly("threads", &DetectorSettings::threads)
-      .def_readonly("refine_edges", &DetectorSettings::refine_edges)
-      .def_readonly("decode_sharpening", &DetectorSettings::decode_sharpening)
-      .def_readonly("max_hamming", &DetectorSettings::max_hamming)
-      .def_readonly("refine_corners", &DetectorSettings::refine_corners)
-      .def_readonly("min_decision_margin", &DetectorSettings::min_decision_margin)
-      .def_readonly("ambiguity_ratio", &DetectorSettings::ambiguity_ratio)
-      .def_readonly("ambiguity_pixels", &DetectorSettings::ambiguity_pixels);
+// DetectorConfig (apriltag_tracker.h).
+void bind_detector_config(py::module_& m) {
+  py::class_<DetectorConfig>(m, "DetectorConfig", "libapriltag's detector parameters (see AprilTagTracker).")
+      .def_readonly("decimate", &DetectorConfig::decimate)
+      .def_readonly("sigma", &DetectorConfig::sigma)
+      .def_readonly("threads", &DetectorConfig::threads)
+      .def_readonly("refine_edges", &DetectorConfig::refine_edges)
+      .def_readonly("decode_sharpening", &DetectorConfig::decode_sharpening)
+      .def_readonly("max_hamming", &DetectorConfig::max_hamming)
+      .def_readonly("refine_corners", &DetectorConfig::refine_corners)
+      .def_readonly("min_decision_margin", &DetectorConfig::min_decision_margin)
+      .def_readonly("ambiguity_ratio", &DetectorConfig::ambiguity_ratio)
+      .def_readonly("ambiguity_pixels", &DetectorConfig::ambiguity_pixels);
 }
 
 // AprilTagTracker (apriltag_tracker.h).
@@ -807,7 +807,7 @@ ValueError
                        bool keep_image, bool show_sites, int samples, bool shadows, double decimate, double sigma, int threads,
                        bool refine_edges, double decode_sharpening, int max_hamming, bool refine_corners, double min_decision_margin,
                        double ambiguity_ratio, double ambiguity_pixels) {
-             MarkerObserverSettings s;
+             MarkerObserverConfig s;
              s.family = family;
              s.backend = parse_gl_backend(backend);
              s.use_previous_pose = use_previous_pose;
@@ -855,7 +855,7 @@ void bind_vision(py::module_& m) {
   bind_offscreen_renderer(m);
   bind_pose_candidate(m);
   bind_tag_detection(m);
-  bind_detector_settings(m);
+  bind_detector_config(m);
   bind_apriltag_tracker(m);
   bind_marker_spec(m);
   bind_marker_frame(m);

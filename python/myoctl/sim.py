@@ -13,7 +13,7 @@ from ._core.sim import (  # noqa: F401
     GroundTruth,
     Marker,
     Observation,
-    PamParams,
+    PamConfig,
     Plant,
     PlantDescription,
     SensorNoise,
@@ -31,7 +31,7 @@ __all__ = [
     "GroundTruth",
     "Marker",
     "Observation",
-    "PamParams",
+    "PamConfig",
     "Plant",
     "PlantDescription",
     "SensorNoise",
@@ -43,3 +43,6 @@ __all__ = [
     "pam_max_contraction",
     "pam_static_force",
 ]
+
+# The myoctl 0.1 name of PamConfig (one suffix, Config, for every settings struct since 0.2).
+PamParams = PamConfig

@@ -9,7 +9,7 @@ Tag sizes are the edge of the detected (black) square in metres.
 """
 from ._core.vision import (  # noqa: F401
     AprilTagTracker,
-    DetectorSettings,
+    DetectorConfig,
     MarkerFrame,
     MarkerObserver,
     MarkerSpec,
@@ -30,7 +30,7 @@ from ._core.vision import (  # noqa: F401
 
 __all__ = [
     "AprilTagTracker",
-    "DetectorSettings",
+    "DetectorConfig",
     "MarkerFrame",
     "MarkerObserver",
     "MarkerSpec",
@@ -48,3 +48,6 @@ __all__ = [
     "tag_texture_name",
     "tagged_markers",
 ]
+
+# The myoctl 0.1 name of DetectorConfig (one suffix, Config, for every settings struct since 0.2).
+DetectorSettings = DetectorConfig

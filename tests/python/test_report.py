@@ -39,7 +39,8 @@ def test_claims_are_set_beside_ours_with_a_verdict(results):
     assert {r["n"] for r in sim1} == {1, 2}
     for r in sim1:
         assert r["held"] == (r["mean"] <= 0.15)
-        assert "no unit or normaliser" in r["protocol"]
+        assert "no unit and no normaliser" in r["protocol"]
+        assert r["note"].endswith("mm")  # the RMSE in mm beside the relative one
     # The ablation claim needs the sim2 arm: these arm2 results do not match it.
     assert by_id["sim2_beats_no_esn"][0]["held"] is None
 

@@ -74,7 +74,7 @@ def test_same_seed_same_noisy_trajectory_other_seed_other_noise():
 
 
 def test_pam_force_law_from_python():
-    p = sim.PamParams()
+    p = sim.PamConfig()
     p.tondu_k = 1.0
     eps_max = sim.pam_max_contraction(p)
     assert eps_max == pytest.approx(1 - 1 / (math.sqrt(3) * math.cos(p.braid_angle)))

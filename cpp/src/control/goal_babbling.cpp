@@ -108,7 +108,7 @@ GoalBabbling::FitJob GoalBabbling::prepare_fit() {
   job.learner = learner_.config();
   job.n_inputs = learner_.n_gp_inputs();
   job.n_outputs = learner_.n_commands();
-  gp::HyperparameterFitSettings& fs = job.settings;
+  gp::HyperparameterFitConfig& fs = job.settings;
   fs.restarts = config_.fit_restarts;
   fs.seed = config_.seed;
   fs.max_evaluations = config_.fit_evaluations;
@@ -142,9 +142,9 @@ GoalBabbling::FitDone GoalBabbling::run_fit(FitJob job) {
   return done;
 }
 
-gp::HyperparameterFitSettings GoalBabbling::ridge_settings(const gp::Kernel& ridge,
-                                                           const gp::HyperparameterFitSettings& se) {
-  gp::HyperparameterFitSettings rs = se;
+gp::HyperparameterFitConfig GoalBabbling::ridge_settings(const gp::Kernel& ridge,
+                                                           const gp::HyperparameterFitConfig& se) {
+  gp::HyperparameterFitConfig rs = se;
   const Vector p = ridge.params();  // [s, b, locality..., noise]
   const Index P = p.size();
   rs.lower = Vector::Constant(P, 1e-8);

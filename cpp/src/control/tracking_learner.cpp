@@ -192,7 +192,7 @@ std::unique_ptr<gp::Kernel> TrackingLearner::ridge_kernel(const gp::Kernel& loca
 
 std::unique_ptr<gp::LocalGPSet> TrackingLearner::make_gp_set(const TrackingLearnerConfig& config, Index n_inputs,
                                                              Index n_outputs, const gp::Kernel& kernel) {
-  gp::LocalGPSetSettings s;
+  gp::LocalGPSetConfig s;
   s.max_models = config.max_models;
   s.max_points_per_model = config.max_points;
   s.min_closeness = config.min_closeness;

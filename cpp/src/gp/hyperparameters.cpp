@@ -67,7 +67,7 @@ double log_marginal_likelihood(const Kernel& kernel, const MatrixRef& X, const M
 }
 
 HyperparameterFit fit_hyperparameters(const MatrixRef& X, const MatrixRef& Y, const Kernel& kernel0,
-                                      const HyperparameterFitSettings& settings) {
+                                      const HyperparameterFitConfig& settings) {
   check_data(kernel0, X, Y);
   check_at_least("restarts", settings.restarts, 0);
   const Index P = kernel0.n_params();
@@ -97,7 +97,7 @@ HyperparameterFit fit_hyperparameters(const MatrixRef& X, const MatrixRef& Y, co
     return -lml;
   };
 
-  LbfgsSettings ls;
+  LbfgsConfig ls;
   ls.max_evaluations = settings.max_evaluations;
   ls.ftol_rel = settings.ftol_rel;
   Rng rng(settings.seed);

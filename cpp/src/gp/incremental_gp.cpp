@@ -36,7 +36,7 @@ void shift_up(Vector& v, Index p, Index n) {
 // num/den for a residual that is 0 when both are 0 (nothing to compare).
 double ratio(double num, double den) { return num == 0.0 ? 0.0 : num / den; }
 
-const IncrementalGPSettings& validated(const IncrementalGPSettings& s, const Kernel& kernel) {
+const IncrementalGPConfig& validated(const IncrementalGPConfig& s, const Kernel& kernel) {
   check_at_least("max_points", s.max_points, 1);
   check_at_least("n_outputs", s.n_outputs, 1);
   check_at_least("n_inputs", s.n_inputs, 0);
@@ -78,7 +78,7 @@ struct IncrementalGP::Factors {
   Vector qdiag;  // diag(K_y⁻¹) (Cholesky with scores)
 };
 
-IncrementalGP::IncrementalGP(const Kernel& kernel, const IncrementalGPSettings& settings)
+IncrementalGP::IncrementalGP(const Kernel& kernel, const IncrementalGPConfig& settings)
     : kernel_(kernel.clone()),
       settings_(validated(settings, kernel)),
       D_(settings.n_inputs > 0 ? settings.n_inputs : kernel.n_inputs()),
@@ -694,7 +694,7 @@ std::unique_ptr<IncrementalGP> IncrementalGP::load_from(const ArchiveReader& r, 
                                                         const std::string& path) {
   const auto bad = [&](const std::string& what) { return FormatError(path + ": IncrementalGP " + what); };
   const std::unique_ptr<Kernel> kernel = load_kernel(r, prefix + "kernel.");
-  IncrementalGPSettings s;
+  IncrementalGPConfig s;
   s.max_points = r.get_int(prefix + "max_points");
   s.n_outputs = r.get_int(prefix + "n_outputs");
   s.n_inputs = r.get_int(prefix + "n_inputs");
@@ -787,7 +787,7 @@ namespace {
         const RegressorOptionReader r("incremental_gp", o,
                                       {"lengthscale", "signal_var", "noise_var", "max_points", "refactor_every",
                                        "mode", "drop", "variance_floor"});
-        IncrementalGPSettings s;
+        IncrementalGPConfig s;
         s.max_points = r.integer("max_points", s.max_points, 1);
         s.n_outputs = n_outputs;
         s.refactor_every = r.integer("refactor_every", s.refactor_every, 0);

@@ -64,7 +64,7 @@ std::string status_name(nlopt::result r) {
 }  // namespace
 
 LbfgsResult minimize_lbfgs(const Objective& f, const VectorRef& x0, const VectorRef& lower, const VectorRef& upper,
-                           const LbfgsSettings& settings) {
+                           const LbfgsConfig& settings) {
   const Index n = x0.size();
   check_at_least("x0 size", n, 1);
   check_size("lower", lower.size(), n);

@@ -12,8 +12,8 @@ namespace {
 
 constexpr std::uint32_t kVersion = 1;
 
-IncrementalGPSettings local_settings(const LocalGPSetSettings& s, Index n_inputs) {
-  IncrementalGPSettings g;
+IncrementalGPConfig local_settings(const LocalGPSetConfig& s, Index n_inputs) {
+  IncrementalGPConfig g;
   g.max_points = s.max_points_per_model;
   g.n_outputs = s.n_outputs;
   g.n_inputs = n_inputs;
@@ -25,7 +25,7 @@ IncrementalGPSettings local_settings(const LocalGPSetSettings& s, Index n_inputs
   return g;
 }
 
-const LocalGPSetSettings& validated(const LocalGPSetSettings& s, const Kernel& kernel) {
+const LocalGPSetConfig& validated(const LocalGPSetConfig& s, const Kernel& kernel) {
   check_at_least("max_models", s.max_models, 1);
   check_at_least("max_points_per_model", s.max_points_per_model, 1);
   check_in_range("min_closeness", s.min_closeness, 0.0, 1.0);
@@ -44,14 +44,14 @@ const LocalGPSetSettings& validated(const LocalGPSetSettings& s, const Kernel& k
 
 }  // namespace
 
-LocalGPSet::LocalGPSet(const Kernel& kernel, const LocalGPSetSettings& settings)
+LocalGPSet::LocalGPSet(const Kernel& kernel, const LocalGPSetConfig& settings)
     : kernel_(kernel.clone()),
       settings_(validated(settings, kernel)),
       D_(settings.n_inputs > 0 ? settings.n_inputs : kernel.n_inputs()),
       M_(settings.n_outputs),
       centre_sum_(settings.max_models, D_),
       centres_(settings.max_models, D_) {
-  const IncrementalGPSettings g = local_settings(settings_, D_);
+  const IncrementalGPConfig g = local_settings(settings_, D_);
   models_.reserve(static_cast<std::size_t>(settings_.max_models));
   for (Index k = 0; k < settings_.max_models; ++k) models_.push_back(std::make_unique<IncrementalGP>(*kernel_, g));
   w_.resize(settings_.max_models);
@@ -162,7 +162,7 @@ Index LocalGPSet::size() const {
 void LocalGPSet::save(const std::string& path) const {
   ArchiveWriter w("LocalGPSet", kVersion);
   kernel_->save(w, "kernel.");
-  const LocalGPSetSettings& s = settings_;
+  const LocalGPSetConfig& s = settings_;
   w.put("max_models", static_cast<std::int64_t>(s.max_models));
   w.put("max_points_per_model", static_cast<std::int64_t>(s.max_points_per_model));
   w.put("min_closeness", s.min_closeness);
@@ -184,7 +184,7 @@ void LocalGPSet::save(const std::string& path) const {
 std::unique_ptr<LocalGPSet> LocalGPSet::load(const std::string& path) {
   ArchiveReader r(path, "LocalGPSet", kVersion);
   const auto bad = [&](const std::string& what) { return FormatError(path + ": LocalGPSet " + what); };
-  LocalGPSetSettings s;
+  LocalGPSetConfig s;
   s.max_models = r.get_int("max_models");
   s.max_points_per_model = r.get_int("max_points_per_model");
   s.min_closeness = r.get_double("min_closeness");
@@ -232,7 +232,7 @@ namespace {
                                       {"lengthscale", "signal_var", "noise_var", "max_models",
                                        "max_points_per_model", "min_closeness", "n_pred", "refactor_every", "mode",
                                        "drop", "variance_floor"});
-        LocalGPSetSettings s;
+        LocalGPSetConfig s;
         s.max_models = r.integer("max_models", s.max_models, 1);
         s.max_points_per_model = r.integer("max_points_per_model", s.max_points_per_model, 1);
         s.min_closeness = r.real("min_closeness", s.min_closeness);

@@ -12,7 +12,7 @@ namespace {
 
 constexpr std::uint32_t kVersion = 1;
 
-const SSGPRSettings& validated(const SSGPRSettings& s, const SEKernel& kernel) {
+const SSGPRConfig& validated(const SSGPRConfig& s, const SEKernel& kernel) {
   check_at_least("n_features", s.n_features, 1);
   check_at_least("n_outputs", s.n_outputs, 1);
   check_non_negative("variance_floor", s.variance_floor);
@@ -22,7 +22,7 @@ const SSGPRSettings& validated(const SSGPRSettings& s, const SEKernel& kernel) {
 
 }  // namespace
 
-SSGPR::SSGPR(const SEKernel& kernel, const SSGPRSettings& settings)
+SSGPR::SSGPR(const SEKernel& kernel, const SSGPRConfig& settings)
     : kernel_(kernel),
       settings_(validated(settings, kernel)),
       D_(kernel.n_inputs()),
@@ -114,7 +114,7 @@ std::unique_ptr<SSGPR> SSGPR::load(const std::string& path) {
   const std::unique_ptr<Kernel> k = load_kernel(r, "kernel.");
   const auto* se = dynamic_cast<const SEKernel*>(k.get());
   if (se == nullptr) throw bad("kernel is not an SEKernel");
-  SSGPRSettings s;
+  SSGPRConfig s;
   s.n_features = r.get_int("n_features");
   s.n_outputs = r.get_int("n_outputs");
   s.seed = static_cast<std::uint64_t>(r.get_int("seed"));
@@ -148,7 +148,7 @@ namespace {
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
         const RegressorOptionReader r("ssgpr", o,
                                       {"lengthscale", "signal_var", "noise_var", "n_features", "seed", "variance_floor"});
-        SSGPRSettings s;
+        SSGPRConfig s;
         s.n_features = r.integer("n_features", s.n_features, 1);
         s.n_outputs = n_outputs;
         s.seed = r.seed("seed", s.seed);

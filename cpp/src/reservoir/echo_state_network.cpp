@@ -77,7 +77,7 @@ EchoStateNetwork::EchoStateNetwork(const EsnConfig& config) : config_(config) {
   Rng rng(config_.seed);
 
   // Algorithm 1: random sparse W, W <- alpha * W / |lambda_max(W)|.
-  SpectralRadiusOptions options;
+  SpectralRadiusConfig options;
   options.seed = config_.seed ^ 0x9e3779b97f4a7c15ULL;
   for (int draw = 0; draw < kMaxDraws && unscaled_radius_ <= 0.0; ++draw) {
     W_ = random_reservoir(n, degree, rng);

@@ -54,7 +54,7 @@ void orthogonalise(const Matrix& V, Index k, Vector& w, Eigen::Ref<Vector> h) {
 // exact Rayleigh quotient on the wanted Ritz subspace (Q orthonormal basis of
 // its real invariant subspace) and row k of H holds the residual couplings.
 // Returns false when it did not converge within the allowed cycles.
-bool arnoldi_radius(const SparseMatrix& W, const SpectralRadiusOptions& o, SpectralRadiusResult& out) {
+bool arnoldi_radius(const SparseMatrix& W, const SpectralRadiusConfig& o, SpectralRadiusResult& out) {
   const Index n = W.rows();
   const Index m = std::min(o.krylov_dim, n - 1);
   const Index n_wanted = std::min(o.n_wanted, m / 2);
@@ -172,7 +172,7 @@ bool arnoldi_radius(const SparseMatrix& W, const SpectralRadiusOptions& o, Spect
 
 }  // namespace
 
-SpectralRadiusResult spectral_radius(const SparseMatrix& W, const SpectralRadiusOptions& options) {
+SpectralRadiusResult spectral_radius(const SparseMatrix& W, const SpectralRadiusConfig& options) {
   if (W.rows() != W.cols()) {
     throw_argument_error("W", "must be square, got " + std::to_string(W.rows()) + " x " + std::to_string(W.cols()));
   }

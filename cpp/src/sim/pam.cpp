@@ -13,20 +13,20 @@ constexpr double kPascalPerBar = 1e5;
 constexpr double kDegree = M_PI / 180.0;
 
 // a and b of the Chou-Hannaford force law.
-void braid_coefficients(const PamParams& p, double& a, double& b) {
+void braid_coefficients(const PamConfig& p, double& a, double& b) {
   const double t = std::tan(p.braid_angle), s = std::sin(p.braid_angle);
   a = 3.0 / (t * t);
   b = 1.0 / (s * s);
 }
 
 // Checks the arguments before any member is built from them.
-std::vector<PamParams> validated(std::vector<PamParams> params, double dt) {
+std::vector<PamConfig> validated(std::vector<PamConfig> params, double dt) {
   check_positive("physics_dt", dt);
   for (std::size_t i = 0; i < params.size(); ++i) validate_pam_params(params[i], "PAM " + std::to_string(i));
   return params;
 }
 
-std::vector<int> valve_steps(const std::vector<PamParams>& params, double dt) {
+std::vector<int> valve_steps(const std::vector<PamConfig>& params, double dt) {
   std::vector<int> steps;
   steps.reserve(params.size());
   for (const auto& p : params) steps.push_back(static_cast<int>(std::lround(p.valve_dead_time / dt)));
@@ -44,9 +44,9 @@ const std::vector<std::string>& pam_param_keys() {
   return keys;
 }
 
-PamParams pam_params_from_keys(const std::map<std::string, double>& keys, const PamParams& base,
+PamConfig pam_params_from_keys(const std::map<std::string, double>& keys, const PamConfig& base,
                                const std::string& field) {
-  PamParams p = base;
+  PamConfig p = base;
   for (const auto& [key, v] : keys) {
     if (key == "radius_m") p.radius = v;
     else if (key == "braid_angle_deg") p.braid_angle = v * kDegree;
@@ -72,7 +72,7 @@ PamParams pam_params_from_keys(const std::map<std::string, double>& keys, const 
   return p;
 }
 
-void validate_pam_params(const PamParams& p, const std::string& field) {
+void validate_pam_params(const PamConfig& p, const std::string& field) {
   auto fail = [&](const std::string& what) { throw_argument_error(field, what); };
   auto positive = [&](double v, const char* name) {
     if (!(std::isfinite(v) && v > 0)) fail(std::string(name) + " must be > 0");
@@ -106,13 +106,13 @@ void validate_pam_params(const PamParams& p, const std::string& field) {
   }
 }
 
-double pam_max_contraction(const PamParams& p) {
+double pam_max_contraction(const PamConfig& p) {
   double a, b;
   braid_coefficients(p, a, b);
   return (1.0 - std::sqrt(b / a)) / p.tondu_k;
 }
 
-double pam_static_force(const PamParams& p, double pressure_bar, double contraction) {
+double pam_static_force(const PamConfig& p, double pressure_bar, double contraction) {
   if (!(pressure_bar > 0)) return 0.0;
   double a, b;
   braid_coefficients(p, a, b);
@@ -125,11 +125,11 @@ double pam_static_force(const PamParams& p, double pressure_bar, double contract
   return M_PI * p.radius * p.radius * pressure_bar * kPascalPerBar * shape;
 }
 
-double pam_passive_force(const PamParams& p, double contraction) {
+double pam_passive_force(const PamConfig& p, double contraction) {
   return contraction < 0.0 ? -p.passive_stiffness * contraction : 0.0;
 }
 
-PamBank::PamBank(std::vector<PamParams> params, double physics_dt, const VectorRef& home_lengths)
+PamBank::PamBank(std::vector<PamConfig> params, double physics_dt, const VectorRef& home_lengths)
     : params_(validated(std::move(params), physics_dt)), dt_(physics_dt), valve_(valve_steps(params_, dt_)) {
   check_size("home_lengths", home_lengths.size(), size());
   check_finite("home_lengths", home_lengths);
@@ -139,7 +139,7 @@ PamBank::PamBank(std::vector<PamParams> params, double physics_dt, const VectorR
   alpha_in_.resize(n);
   alpha_out_.resize(n);
   for (Index i = 0; i < n; ++i) {
-    const PamParams& p = params_[static_cast<std::size_t>(i)];
+    const PamConfig& p = params_[static_cast<std::size_t>(i)];
     offset_[i] = home_lengths[i] - p.rest_length * (1.0 - p.home_contraction);
     eps_max_[i] = pam_max_contraction(p);
     // Exact discretisation of dp/dt = (p_target - p) / tau over one step.
@@ -181,7 +181,7 @@ void PamBank::step(const VectorRef& desired_bar, const VectorRef& lengths, const
   }
   const Vector& target = valve_.push(desired_);
   for (Index i = 0; i < n; ++i) {
-    const PamParams& p = params_[static_cast<std::size_t>(i)];
+    const PamConfig& p = params_[static_cast<std::size_t>(i)];
     const double L = lengths[i] - offset_[i];
     const double eps = (p.rest_length - L) / p.rest_length;
     contraction_[i] = eps;

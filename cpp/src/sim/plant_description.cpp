@@ -69,7 +69,7 @@ PlantDescription::PlantDescription(const mjModel& m, std::string model_path)
   read_home(m);
 }
 
-const PamParams& PlantDescription::pam_params(Index i) const {
+const PamConfig& PlantDescription::pam_params(Index i) const {
   check_in_range("pam index", static_cast<double>(i), 0, static_cast<double>(n_pams()) - 1);
   return pam_params_[static_cast<std::size_t>(i)];
 }
@@ -78,9 +78,9 @@ const PamParams& PlantDescription::pam_params(Index i) const {
 void PlantDescription::read_actuators(const mjModel& m) {
   command_min_.resize(m.nu);
   command_max_.resize(m.nu);
-  PamParams pam_base;
+  PamConfig pam_base;
   if (auto text = custom_text(m, "pam:defaults")) {
-    pam_base = pam_params_from_keys(parse_key_values(*text, "model text pam:defaults"), PamParams{},
+    pam_base = pam_params_from_keys(parse_key_values(*text, "model text pam:defaults"), PamConfig{},
                                     "model text pam:defaults");
   }
   for (int i = 0; i < m.nu; ++i) {
@@ -96,7 +96,7 @@ void PlantDescription::read_actuators(const mjModel& m) {
       hi = 1.0;
     } else if (kind == ActuatorKind::kPam) {
       check_pam_actuator(m, i, name);
-      PamParams p = pam_base;
+      PamConfig p = pam_base;
       const std::string field = "model text pam:" + name;
       if (auto text = custom_text(m, "pam:" + name)) p = pam_params_from_keys(parse_key_values(*text, field), p, field);
       pam_params_.push_back(p);

@@ -121,7 +121,7 @@ bool refine_corners(const std::uint8_t* gray, int w, int h, int cells, bool reve
   return true;
 }
 
-void check_settings(const DetectorSettings& s) {
+void check_settings(const DetectorConfig& s) {
   if (!(std::isfinite(s.decimate) && s.decimate >= 1.0)) {
     throw_argument_error("settings.decimate", "must be >= 1, got " + std::to_string(s.decimate));
   }
@@ -143,7 +143,7 @@ void check_settings(const DetectorSettings& s) {
 }  // namespace
 
 AprilTagTracker::AprilTagTracker(const std::string& family, double tag_size, const Eigen::Matrix3d& K,
-                                 const Eigen::VectorXd& dist, const DetectorSettings& settings)
+                                 const Eigen::VectorXd& dist, const DetectorConfig& settings)
     : family_(family), tag_size_(tag_size), K_(K), dist_(dist), settings_(settings), impl_(std::make_unique<Impl>()) {
   check_positive("tag_size", tag_size);
   check_finite("K", K);

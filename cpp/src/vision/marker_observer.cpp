@@ -59,7 +59,7 @@ std::vector<MarkerSpec> tagged_markers(const mjModel& m) {
 }
 
 MarkerObserver::MarkerObserver(sim::Plant& plant, const std::string& camera, int width, int height,
-                               std::vector<MarkerSpec> markers, const MarkerObserverSettings& settings)
+                               std::vector<MarkerSpec> markers, const MarkerObserverConfig& settings)
     : MarkerObserver(plant, [&] {
         const int id = mj_name2id(&plant.model(), mjOBJ_CAMERA, camera.c_str());
         if (id < 0) {
@@ -75,7 +75,7 @@ MarkerObserver::MarkerObserver(sim::Plant& plant, const std::string& camera, int
       }(), width, height, std::move(markers), settings) {}
 
 MarkerObserver::MarkerObserver(sim::Plant& plant, int camera, int width, int height, std::vector<MarkerSpec> markers,
-                               const MarkerObserverSettings& settings)
+                               const MarkerObserverConfig& settings)
     : plant_(plant), settings_(settings), markers_(std::move(markers)) {
   const mjModel& m = plant.model();
   if (camera < 0 || camera >= m.ncam) {

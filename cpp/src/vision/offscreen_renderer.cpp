@@ -65,7 +65,7 @@ class CurrentGuard {
 }  // namespace
 
 OffscreenRenderer::OffscreenRenderer(sim::Plant& plant, int width, int height, GlBackend backend,
-                                     const RenderSettings& settings)
+                                     const RenderConfig& settings)
     : plant_(plant), width_(width), height_(height), settings_(settings) {
   check_in_range("width", width, 1, 8192);
   check_in_range("height", height, 1, 8192);

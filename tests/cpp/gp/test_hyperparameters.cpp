@@ -57,7 +57,7 @@ TEST(Hyperparameters, LogMarginalLikelihoodGradientMatchesFiniteDifferencesForBo
 TEST(Hyperparameters, FitReachesAStationaryMaximumNearTheTruthAndIsDeterministic) {
   const Sample s = gp_sample(truth(), 120, 2, 2);
   const SEKernel start(Vector::Ones(2), 1.0, 0.1);
-  HyperparameterFitSettings fs;
+  HyperparameterFitConfig fs;
   fs.restarts = 2;
   fs.seed = 7;
   const HyperparameterFit fit = fit_hyperparameters(s.X, s.Y, start, fs);
@@ -79,7 +79,7 @@ TEST(Hyperparameters, FitReachesAStationaryMaximumNearTheTruthAndIsDeterministic
 
 TEST(Hyperparameters, FitStaysInsideTheBounds) {
   const Sample s = gp_sample(truth(), 60, 1, 3);
-  HyperparameterFitSettings fs;
+  HyperparameterFitConfig fs;
   fs.restarts = 1;
   Vector lo(4), hi(4);
   lo << 1e-2, 1.0, 1.0, 0.05;  // [σ_f², l_0, l_1, σ_n²]: l_0 = 0.5 and σ_n² = 0.01 are excluded

@@ -23,8 +23,8 @@ struct Stream {
   }
 };
 
-IncrementalGPSettings settings(UpdateMode mode, DropPolicy drop, Index max_points) {
-  IncrementalGPSettings s;
+IncrementalGPConfig settings(UpdateMode mode, DropPolicy drop, Index max_points) {
+  IncrementalGPConfig s;
   s.max_points = max_points;
   s.n_outputs = kM;
   s.mode = mode;
@@ -98,7 +98,7 @@ TEST(IncrementalGP, MatchesExactGPAfterTwentyThousandUpdatesAtFiveHundredPoints)
   };
   // (Drift without any refactor is measured by benchmarks/gp_bench.py.)
   for (const Case c : {Case{UpdateMode::kInverse, 1000}, Case{UpdateMode::kCholesky, 1000}}) {
-    IncrementalGPSettings st = settings(c.mode, DropPolicy::kOldest, 500);
+    IncrementalGPConfig st = settings(c.mode, DropPolicy::kOldest, 500);
     st.refactor_every = c.refactor_every;
     IncrementalGP g(kernel5(), st);
     Stream s(6);
@@ -194,7 +194,7 @@ TEST(IncrementalGP, LeastChangePolicyDropsThePointWithTheSmallestLeaveOneOutResi
 
 TEST(IncrementalGP, RefactorsEveryKUpdatesAndWhenTheCheapCheckFails) {
   for (UpdateMode mode : {UpdateMode::kInverse, UpdateMode::kCholesky}) {
-    IncrementalGPSettings st = settings(mode, DropPolicy::kOldest, 40);
+    IncrementalGPConfig st = settings(mode, DropPolicy::kOldest, 40);
     st.refactor_every = 7;
     IncrementalGP g(kernel5(), st);
     Stream s(12);
@@ -249,7 +249,7 @@ TEST(IncrementalGP, IllConditionedStreamNeitherStormsRefactorsNorLosesTheCholesk
   }
   Matrix Xq(40, D);
   for (UpdateMode mode : {UpdateMode::kInverse, UpdateMode::kCholesky}) {
-    IncrementalGPSettings st;
+    IncrementalGPConfig st;
     st.max_points = N;
     st.n_outputs = M;
     st.mode = mode;
@@ -270,7 +270,7 @@ TEST(IncrementalGP, IllConditionedStreamNeitherStormsRefactorsNorLosesTheCholesk
 
 TEST(IncrementalGP, VarianceIsNeverNegativeOnNearDuplicateInputs) {
   for (UpdateMode mode : {UpdateMode::kInverse, UpdateMode::kCholesky}) {
-    IncrementalGPSettings st = settings(mode, DropPolicy::kOldest, 60);
+    IncrementalGPConfig st = settings(mode, DropPolicy::kOldest, 60);
     st.variance_floor = 1e-12;
     IncrementalGP g(SEKernel(Vector::Ones(kD), 1.0, 1e-10), st);
     Rng rng(14);
@@ -322,7 +322,7 @@ TEST(IncrementalGP, BadInputIsRejectedByNameAndLeavesTheModelUnchanged) {
   EXPECT_EQ(g.predict(q).mean, before.mean);
   EXPECT_EQ(g.predict(q).variance, before.variance);
 
-  IncrementalGPSettings st = settings(UpdateMode::kInverse, DropPolicy::kOldest, 0);
+  IncrementalGPConfig st = settings(UpdateMode::kInverse, DropPolicy::kOldest, 0);
   try {
     IncrementalGP bad(kernel5(), st);
     FAIL();
@@ -411,7 +411,7 @@ TEST(IncrementalGP, IsRegisteredAsAnOnlineRegressor) {
   EXPECT_EQ(g->settings().mode, UpdateMode::kCholesky);
   EXPECT_EQ(g->settings().drop, DropPolicy::kLeastChange);
   EXPECT_EQ(dynamic_cast<IncrementalGP&>(*make_regressor("incremental_gp", 2, 1)).settings().mode,
-            IncrementalGPSettings().mode);
+            IncrementalGPConfig().mode);
   EXPECT_EQ(g->max_points(), 30);
   Rng rng(19);
   for (int i = 0; i < 50; ++i) {

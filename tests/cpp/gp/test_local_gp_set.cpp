@@ -17,14 +17,14 @@ Vector target(const Vector& x) {
 SEKernel kernel2() { return SEKernel(Vector::Constant(2, 0.4), 1.0, 1e-3); }
 
 TEST(LocalGPSet, WithOneModelEqualsTheIncrementalGP) {
-  LocalGPSetSettings ls;
+  LocalGPSetConfig ls;
   ls.max_models = 1;
   ls.max_points_per_model = 60;
   ls.n_pred = 1;
   ls.n_outputs = 2;
   ls.min_closeness = 0.9;
   LocalGPSet set(kernel2(), ls);
-  IncrementalGPSettings gs;
+  IncrementalGPConfig gs;
   gs.max_points = 60;
   gs.n_outputs = 2;
   IncrementalGP gp(kernel2(), gs);
@@ -45,7 +45,7 @@ TEST(LocalGPSet, WithOneModelEqualsTheIncrementalGP) {
 }
 
 TEST(LocalGPSet, ErrorOnATwoDimensionalFunctionDecreasesAsPointsArrive) {
-  LocalGPSetSettings ls;
+  LocalGPSetConfig ls;
   ls.max_models = 40;
   ls.max_points_per_model = 80;
   ls.n_pred = 3;
@@ -79,7 +79,7 @@ TEST(LocalGPSet, ErrorOnATwoDimensionalFunctionDecreasesAsPointsArrive) {
 }
 
 TEST(LocalGPSet, FarPointsOpenModelsUpToTheCapAndPredictionBlendsByCloseness) {
-  LocalGPSetSettings ls;
+  LocalGPSetConfig ls;
   ls.max_models = 3;
   ls.max_points_per_model = 20;
   ls.n_pred = 2;
@@ -150,7 +150,7 @@ TEST(LocalGPSet, SaveLoadRoundTripAndRegistry) {
 }
 
 TEST(LocalGPSet, BadSettingsAndInputsAreRejectedByName) {
-  LocalGPSetSettings ls;
+  LocalGPSetConfig ls;
   ls.n_pred = 30;
   ls.max_models = 25;
   try {

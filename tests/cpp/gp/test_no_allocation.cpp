@@ -45,7 +45,7 @@ TEST(GpNoAllocation, CountingSeesAnAllocation) {
 TEST(GpNoAllocation, IncrementalGPAddReplaceRemoveUpdateAndPredictDoNotAllocate) {
   for (UpdateMode mode : {UpdateMode::kInverse, UpdateMode::kCholesky}) {
     for (DropPolicy drop : {DropPolicy::kOldest, DropPolicy::kLeastChange}) {
-      IncrementalGPSettings s;
+      IncrementalGPConfig s;
       s.max_points = 300;
       s.n_outputs = kM;
       s.mode = mode;
@@ -74,7 +74,7 @@ TEST(GpNoAllocation, IncrementalGPAddReplaceRemoveUpdateAndPredictDoNotAllocate)
 }
 
 TEST(GpNoAllocation, LocalGPSetAndSSGPRUpdateAndPredictDoNotAllocate) {
-  LocalGPSetSettings ls;
+  LocalGPSetConfig ls;
   ls.max_models = 6;
   ls.max_points_per_model = 40;
   ls.min_closeness = 0.6;
@@ -82,7 +82,7 @@ TEST(GpNoAllocation, LocalGPSetAndSSGPRUpdateAndPredictDoNotAllocate) {
   ls.n_outputs = kM;
   ls.refactor_every = 0;
   LocalGPSet set(kernel(), ls);
-  SSGPRSettings ss;
+  SSGPRConfig ss;
   ss.n_features = 50;
   ss.n_outputs = kM;
   SSGPR sparse(kernel(), ss);

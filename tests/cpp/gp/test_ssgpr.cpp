@@ -23,7 +23,7 @@ Data make_data() {
 
 TEST(SSGPR, RecursiveUpdateEqualsBatchBayesianLinearRegressionOnItsFeatures) {
   const Data d = make_data();
-  SSGPRSettings s;
+  SSGPRConfig s;
   s.n_features = 30;
   s.n_outputs = 2;
   s.seed = 3;
@@ -52,7 +52,7 @@ TEST(SSGPR, ConvergesToTheExactGPAsFeaturesGrow) {
   for (Index F : {10, 40, 160, 640}) {
     double em = 0, ev = 0;
     for (std::uint64_t seed : {1, 2, 3}) {
-      SSGPRSettings s;
+      SSGPRConfig s;
       s.n_features = F;
       s.n_outputs = 2;
       s.seed = seed;
@@ -75,7 +75,7 @@ TEST(SSGPR, ConvergesToTheExactGPAsFeaturesGrow) {
 
 TEST(SSGPR, SameSeedSameModelAndSaveLoadRoundTrip) {
   const Data d = make_data();
-  SSGPRSettings s;
+  SSGPRConfig s;
   s.n_features = 20;
   s.n_outputs = 2;
   s.seed = 5;
@@ -95,7 +95,7 @@ TEST(SSGPR, SameSeedSameModelAndSaveLoadRoundTrip) {
 }
 
 TEST(SSGPR, BadInputIsRejectedAndTheRegistryMakesOne) {
-  SSGPRSettings s;
+  SSGPRConfig s;
   s.n_features = 0;
   EXPECT_THROW(SSGPR(kernel2(), s), std::invalid_argument);
   s.n_features = 5;

@@ -36,7 +36,7 @@ double dense_reference(const SparseMatrix& W) {
 }
 
 TEST(SpectralRadius, ArnoldiMatchesDenseEigenvaluesOnVariedMatrices) {
-  SpectralRadiusOptions arnoldi;
+  SpectralRadiusConfig arnoldi;
   arnoldi.method = SpectralMethod::kArnoldi;
   for (Index n : {Index(150), Index(400)}) {
     for (Index degree : {Index(1), Index(3), Index(20), n}) {
@@ -62,7 +62,7 @@ TEST(SpectralRadius, DominantComplexPairAndDiagonalMatricesAreExact) {
   for (Index i = 2; i < n; ++i) t.emplace_back(i, i, 2.9 * static_cast<double>(i) / static_cast<double>(n));
   SparseMatrix W(n, n);
   W.setFromTriplets(t.begin(), t.end());
-  SpectralRadiusOptions o;
+  SpectralRadiusConfig o;
   o.method = SpectralMethod::kArnoldi;
   EXPECT_NEAR(spectral_radius(W, o).radius, 3.0, 1e-12);
   o.method = SpectralMethod::kDense;

@@ -83,7 +83,7 @@ TEST_P(ModelTest, StaysStableUnder1000RandomControlPeriods) {
     fastest = std::max(fastest, t.joint_velocities.cwiseAbs().maxCoeff());
     for (Index j = 0; j < p.n_pams(); ++j) {
       const Index i = p.pam_commands()[static_cast<std::size_t>(j)];
-      const PamParams& pp = p.pam_params(j);
+      const PamConfig& pp = p.pam_params(j);
       // PAMs only pull, and never beyond their limits.
       ASSERT_GE(t.pam_tensions[j], 0.0);
       ASSERT_LE(t.actuator_forces[i], 0.0) << p.command_names()[static_cast<std::size_t>(i)] << " pushes";

@@ -19,8 +19,8 @@ double chou_hannaford_reference(double r0, double theta0, double pressure_pa, do
   return std::max(0.0, M_PI * r0 * r0 * pressure_pa * (3 * c * c - 1) / std::pow(std::sin(theta0), 2));
 }
 
-PamParams ideal_muscle() {
-  PamParams p;
+PamConfig ideal_muscle() {
+  PamConfig p;
   p.tondu_k = 1.0;  // Chou & Hannaford's cylinder
   p.radius = 0.007;
   p.braid_angle = 25 * kDeg;
@@ -28,7 +28,7 @@ PamParams ideal_muscle() {
 }
 
 TEST(PamForce, MatchesChouHannafordFromTheBraidAngle) {
-  const PamParams p = ideal_muscle();
+  const PamConfig p = ideal_muscle();
   for (double bar : {0.5, 2.0, 6.0}) {
     for (double eps : {-0.05, 0.0, 0.1, 0.2, 0.3}) {
       const double ref = chou_hannaford_reference(p.radius, p.braid_angle, bar * 1e5, eps);
@@ -42,7 +42,7 @@ TEST(PamForce, MatchesChouHannafordFromTheBraidAngle) {
 }
 
 TEST(PamForce, TonduFactorShrinksTheContractionRange) {
-  PamParams p = ideal_muscle();
+  PamConfig p = ideal_muscle();
   const double ideal_max = pam_max_contraction(p);
   EXPECT_NEAR(ideal_max, 1.0 - 1.0 / (std::sqrt(3.0) * std::cos(p.braid_angle)), 1e-12);
   p.tondu_k = 1.25;
@@ -53,7 +53,7 @@ TEST(PamForce, TonduFactorShrinksTheContractionRange) {
 }
 
 TEST(PamForce, IsZeroAtAndBeyondMaximalContractionAndWithoutPressure) {
-  PamParams p;
+  PamConfig p;
   const double eps_max = pam_max_contraction(p);
   EXPECT_GT(pam_static_force(p, 6.0, eps_max - 1e-3), 0.0);
   EXPECT_EQ(pam_static_force(p, 6.0, eps_max), 0.0);
@@ -65,7 +65,7 @@ TEST(PamForce, IsZeroAtAndBeyondMaximalContractionAndWithoutPressure) {
 }
 
 TEST(PamForce, GrowsWithPressureAndFallsWithContraction) {
-  PamParams p;
+  PamConfig p;
   double last = 0.0;
   for (double bar = 0.5; bar <= 6.0; bar += 0.5) {
     const double f = pam_static_force(p, bar, 0.1);
@@ -82,32 +82,32 @@ TEST(PamForce, GrowsWithPressureAndFallsWithContraction) {
 }
 
 TEST(PamParamsText, KeysApplyAndBadOnesAreNamed) {
-  const PamParams p = pam_params_from_keys({{"radius_m", 0.01}, {"braid_angle_deg", 20}, {"p_max_bar", 3}},
-                                           PamParams{}, "field");
+  const PamConfig p = pam_params_from_keys({{"radius_m", 0.01}, {"braid_angle_deg", 20}, {"p_max_bar", 3}},
+                                           PamConfig{}, "field");
   EXPECT_DOUBLE_EQ(p.radius, 0.01);
   EXPECT_NEAR(p.braid_angle, 20 * kDeg, 1e-15);
   EXPECT_DOUBLE_EQ(p.p_max, 3.0);
-  EXPECT_DOUBLE_EQ(p.rest_length, PamParams{}.rest_length);
+  EXPECT_DOUBLE_EQ(p.rest_length, PamConfig{}.rest_length);
   try {
-    pam_params_from_keys({{"radius", 0.01}}, PamParams{}, "model text pam:x");
+    pam_params_from_keys({{"radius", 0.01}}, PamConfig{}, "model text pam:x");
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("model text pam:x: unknown PAM parameter 'radius'"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("radius_m"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(pam_params_from_keys({{"braid_angle_deg", 60}}, PamParams{}, "f"), std::invalid_argument);
-  EXPECT_THROW(pam_params_from_keys({{"tondu_k", 0.9}}, PamParams{}, "f"), std::invalid_argument);
-  EXPECT_THROW(pam_params_from_keys({{"home_contraction", 0.5}}, PamParams{}, "f"), std::invalid_argument);
-  EXPECT_THROW(pam_params_from_keys({{"lag_inflate_s", 0}}, PamParams{}, "f"), std::invalid_argument);
+  EXPECT_THROW(pam_params_from_keys({{"braid_angle_deg", 60}}, PamConfig{}, "f"), std::invalid_argument);
+  EXPECT_THROW(pam_params_from_keys({{"tondu_k", 0.9}}, PamConfig{}, "f"), std::invalid_argument);
+  EXPECT_THROW(pam_params_from_keys({{"home_contraction", 0.5}}, PamConfig{}, "f"), std::invalid_argument);
+  EXPECT_THROW(pam_params_from_keys({{"lag_inflate_s", 0}}, PamConfig{}, "f"), std::invalid_argument);
 }
 
 // One muscle on a transmission whose length the test prescribes.
 struct OneMuscle {
-  PamParams p;
+  PamConfig p;
   double dt = 1e-3;
   double home = 0.5;  // transmission length at home, m
   PamBank bank;
-  explicit OneMuscle(const PamParams& params) : p(params), bank({params}, dt, Vector::Constant(1, 0.5)) {}
+  explicit OneMuscle(const PamConfig& params) : p(params), bank({params}, dt, Vector::Constant(1, 0.5)) {}
   // Transmission length at which the muscle has contraction eps.
   double length_at(double eps) const { return home - p.rest_length * (1 - p.home_contraction) + p.rest_length * (1 - eps); }
   void step(double desired, double length, double velocity) {
@@ -116,7 +116,7 @@ struct OneMuscle {
 };
 
 TEST(PamBank, CableOffsetPutsTheMuscleAtItsHomeContraction) {
-  PamParams p;
+  PamConfig p;
   p.home_contraction = 0.12;
   OneMuscle m(p);
   m.step(0.0, m.home, 0.0);
@@ -126,7 +126,7 @@ TEST(PamBank, CableOffsetPutsTheMuscleAtItsHomeContraction) {
 }
 
 TEST(PamBank, PressureWaitsOutTheValveDeadTimeThenLagsFirstOrder) {
-  PamParams p;
+  PamConfig p;
   p.valve_dead_time = 0.012;  // 12 steps
   p.lag_inflate = 0.05;
   p.lag_deflate = 0.02;
@@ -151,7 +151,7 @@ TEST(PamBank, PressureWaitsOutTheValveDeadTimeThenLagsFirstOrder) {
 }
 
 TEST(PamBank, PressureNeverLeavesZeroToPmax) {
-  PamParams p;
+  PamConfig p;
   p.p_max = 3.0;
   p.valve_dead_time = 0.0;
   OneMuscle m(p);
@@ -166,7 +166,7 @@ TEST(PamBank, PressureNeverLeavesZeroToPmax) {
 }
 
 TEST(PamBank, OnlyPullsWhateverTheMotion) {
-  PamParams p;
+  PamConfig p;
   p.damping = 500;  // a large viscous term tries to push while shortening fast
   OneMuscle m(p);
   Rng rng(7);
@@ -181,7 +181,7 @@ TEST(PamBank, OnlyPullsWhateverTheMotion) {
 }
 
 TEST(PamBank, SlackBeyondMaximalContraction) {
-  PamParams p;
+  PamConfig p;
   p.valve_dead_time = 0.0;
   OneMuscle m(p);
   const double eps_max = pam_max_contraction(p);
@@ -198,7 +198,7 @@ TEST(PamBank, SlackBeyondMaximalContraction) {
 }
 
 TEST(PamBank, PassiveStretchPullsWithoutPressure) {
-  PamParams p;
+  PamConfig p;
   p.passive_stiffness = 5000;
   p.friction = 0.0;
   p.friction_per_bar = 0.0;
@@ -212,7 +212,7 @@ TEST(PamBank, PassiveStretchPullsWithoutPressure) {
 // Quasi-static force-length loop at fixed pressure: lengthening needs more
 // tension than shortening at the same length, by about 2 F_c, at any speed.
 double loop_width(double speed_m_per_s) {
-  PamParams p;
+  PamConfig p;
   p.valve_dead_time = 0.0;
   p.damping = 0.0;
   p.friction = 2.0;
@@ -240,12 +240,12 @@ TEST(PamBank, FrictionMakesARateIndependentHysteresisLoop) {
 }
 
 TEST(PamBank, RejectsBadArguments) {
-  EXPECT_THROW(PamBank({PamParams{}}, 0.0, Vector::Zero(1)), std::invalid_argument);
-  EXPECT_THROW(PamBank({PamParams{}}, 1e-3, Vector::Zero(2)), std::invalid_argument);
-  PamParams bad;
+  EXPECT_THROW(PamBank({PamConfig{}}, 0.0, Vector::Zero(1)), std::invalid_argument);
+  EXPECT_THROW(PamBank({PamConfig{}}, 1e-3, Vector::Zero(2)), std::invalid_argument);
+  PamConfig bad;
   bad.radius = -1;
   EXPECT_THROW(PamBank({bad}, 1e-3, Vector::Zero(1)), std::invalid_argument);
-  PamBank ok({PamParams{}}, 1e-3, Vector::Zero(1));
+  PamBank ok({PamConfig{}}, 1e-3, Vector::Zero(1));
   EXPECT_THROW(ok.step(Vector::Zero(2), Vector::Zero(1), Vector::Zero(1)), std::invalid_argument);
 }
 

@@ -238,7 +238,7 @@ TEST(Plant, CommandKindsAndRangesFollowTheActuators) {
 
 TEST(Plant, PamParametersComeFromTheModelText) {
   Plant p("arm7_pam17");
-  const PamParams& flex = p.pam_params(0);  // pam_sh_flex
+  const PamConfig& flex = p.pam_params(0);  // pam_sh_flex
   EXPECT_DOUBLE_EQ(flex.radius, 0.008);
   EXPECT_DOUBLE_EQ(flex.rest_length, 0.40);
   EXPECT_DOUBLE_EQ(flex.home_contraction, 0.08);

@@ -319,13 +319,13 @@ TEST(VisionAprilTagTracker, BadArgumentsAreInvalidArguments) {
   bad(2, 2) = 2;
   EXPECT_THROW(AprilTagTracker("tag36h11", 0.1, bad), std::invalid_argument);
   EXPECT_THROW(AprilTagTracker("tag36h11", 0.1, K, Eigen::VectorXd::Zero(3)), std::invalid_argument);
-  DetectorSettings s;
+  DetectorConfig s;
   s.decimate = 0.5;
   EXPECT_THROW(AprilTagTracker("tag36h11", 0.1, K, Eigen::VectorXd(), s), std::invalid_argument);
-  s = DetectorSettings();
+  s = DetectorConfig();
   s.threads = 0;
   EXPECT_THROW(AprilTagTracker("tag36h11", 0.1, K, Eigen::VectorXd(), s), std::invalid_argument);
-  s = DetectorSettings();
+  s = DetectorConfig();
   s.max_hamming = 3;
   EXPECT_THROW(AprilTagTracker("tag36h11", 0.1, K, Eigen::VectorXd(), s), std::invalid_argument);
 

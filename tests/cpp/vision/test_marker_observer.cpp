@@ -69,7 +69,7 @@ TEST(VisionMarkerObserver, BadMarkersOrCameraAreInvalidArguments) {
                std::invalid_argument);
   EXPECT_THROW(MarkerObserver(plant, 0, 64, 48, {{"marker_tag", 1, 0.0}}), std::invalid_argument);
   EXPECT_THROW(MarkerObserver(plant, 0, 64, 48, {{"marker_tag", 600, 0.1}}), std::invalid_argument);
-  MarkerObserverSettings s;
+  MarkerObserverConfig s;
   s.family = "tag99";
   EXPECT_THROW(MarkerObserver(plant, 0, 64, 48, {}, s), std::invalid_argument);
 }

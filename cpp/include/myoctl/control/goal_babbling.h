@@ -114,7 +114,7 @@ class GoalBabbling {
   struct FitJob {
     Matrix X, U;
     std::unique_ptr<gp::Kernel> initial;
-    gp::HyperparameterFitSettings settings;
+    gp::HyperparameterFitConfig settings;
     Vector offset;
     TrackingLearnerConfig learner;
     Index n_inputs = 0, n_outputs = 0;
@@ -129,7 +129,7 @@ class GoalBabbling {
   };
   FitJob prepare_fit();
   static FitDone run_fit(FitJob job);
-  static gp::HyperparameterFitSettings ridge_settings(const gp::Kernel& ridge, const gp::HyperparameterFitSettings& se);
+  static gp::HyperparameterFitConfig ridge_settings(const gp::Kernel& ridge, const gp::HyperparameterFitConfig& se);
   void configure(FitDone done, const Vector& offset);
 
   GoalBabblingConfig config_;

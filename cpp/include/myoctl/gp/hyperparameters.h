@@ -30,7 +30,7 @@ namespace myoctl::gp {
 double log_marginal_likelihood(const Kernel& kernel, const MatrixRef& X, const MatrixRef& Y,
                                Vector* grad = nullptr);
 
-struct HyperparameterFitSettings {
+struct HyperparameterFitConfig {
   // Random restarts after the start from kernel0, >= 0.
   int restarts = 3;
   // Seed of the restart points.
@@ -55,6 +55,6 @@ struct HyperparameterFit {
 };
 
 HyperparameterFit fit_hyperparameters(const MatrixRef& X, const MatrixRef& Y, const Kernel& kernel0,
-                                      const HyperparameterFitSettings& settings = {});
+                                      const HyperparameterFitConfig& settings = {});
 
 }  // namespace myoctl::gp

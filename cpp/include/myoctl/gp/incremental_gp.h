@@ -102,7 +102,7 @@ std::string to_string(DropPolicy p);
 UpdateMode parse_update_mode(const std::string& name, const std::string& value);
 DropPolicy parse_drop_policy(const std::string& name, const std::string& value);
 
-struct IncrementalGPSettings {
+struct IncrementalGPConfig {
   // Maximum number of stored points N_max, >= 1. Memory: N_max²/2 doubles for
   // the factorisation plus N_max (D + 2M) for points, targets and α/β.
   Index max_points = 500;
@@ -126,7 +126,7 @@ class IncrementalGP final : public OnlineRegressor {
  public:
   // The kernel is copied. Its noise_var must be > 0 (the updates divide by
   // Schur complements bounded below by it).
-  IncrementalGP(const Kernel& kernel, const IncrementalGPSettings& settings);
+  IncrementalGP(const Kernel& kernel, const IncrementalGPConfig& settings);
 
   // ---- OnlineRegressor ----------------------------------------------------
   Index n_inputs() const override { return D_; }
@@ -165,7 +165,7 @@ class IncrementalGP final : public OnlineRegressor {
   Index size() const { return n_; }
   Index max_points() const { return settings_.max_points; }
   const Kernel& kernel() const { return *kernel_; }
-  const IncrementalGPSettings& settings() const { return settings_; }
+  const IncrementalGPConfig& settings() const { return settings_; }
   // The stored inputs (size()×D) and targets (size()×M) by slot (copies).
   Matrix X() const;
   Matrix Y() const;
@@ -217,7 +217,7 @@ class IncrementalGP final : public OnlineRegressor {
   void append_scores(Index pos, const VectorRef& y, double s);
 
   std::unique_ptr<Kernel> kernel_;
-  IncrementalGPSettings settings_;
+  IncrementalGPConfig settings_;
   Index D_, M_, C_;
   bool scores_;  // α and diag(K_y⁻¹) kept in Cholesky mode (kLeastChange)
   Index n_ = 0;

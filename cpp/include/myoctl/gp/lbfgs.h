@@ -21,7 +21,7 @@ namespace myoctl::gp {
 // grad. May throw; see above.
 using Objective = std::function<double(const VectorRef& x, Eigen::Ref<Vector> grad)>;
 
-struct LbfgsSettings {
+struct LbfgsConfig {
   int max_evaluations = 500;  // >= 1
   double ftol_rel = 1e-12;    // relative tolerance on f, > 0
   double xtol_rel = 1e-10;    // relative tolerance on x, >= 0
@@ -36,6 +36,6 @@ struct LbfgsResult {
 
 // Minimises f over lower <= x <= upper (dims n; x0 is clipped into the box).
 LbfgsResult minimize_lbfgs(const Objective& f, const VectorRef& x0, const VectorRef& lower, const VectorRef& upper,
-                           const LbfgsSettings& settings = {});
+                           const LbfgsConfig& settings = {});
 
 }  // namespace myoctl::gp

@@ -37,7 +37,7 @@
 
 namespace myoctl::gp {
 
-struct LocalGPSetSettings {
+struct LocalGPSetConfig {
   Index max_models = 25;              // K_max >= 1
   Index max_points_per_model = 200;   // N_max of each local model, >= 1
   double min_closeness = 0.5;         // in [0, 1]: threshold w_gen for training a model
@@ -55,7 +55,7 @@ struct LocalGPSetSettings {
 class LocalGPSet final : public OnlineRegressor {
  public:
   // The kernel is copied; its noise_var must be > 0.
-  LocalGPSet(const Kernel& kernel, const LocalGPSetSettings& settings);
+  LocalGPSet(const Kernel& kernel, const LocalGPSetConfig& settings);
 
   Index n_inputs() const override { return D_; }
   Index n_outputs() const override { return M_; }
@@ -71,7 +71,7 @@ class LocalGPSet final : public OnlineRegressor {
   // Mean into `mean` (dim M), returns the blended variance. No allocation.
   double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) const;
 
-  const LocalGPSetSettings& settings() const { return settings_; }
+  const LocalGPSetConfig& settings() const { return settings_; }
   const Kernel& kernel() const { return *kernel_; }
   // Models opened so far (<= max_models).
   Index n_models() const { return n_models_; }
@@ -89,7 +89,7 @@ class LocalGPSet final : public OnlineRegressor {
   Index compute_closeness(const VectorRef& x) const;
 
   std::unique_ptr<Kernel> kernel_;
-  LocalGPSetSettings settings_;
+  LocalGPSetConfig settings_;
   Index D_, M_;
   std::vector<std::unique_ptr<IncrementalGP>> models_;  // max_models, allocated up front
   Index n_models_ = 0;

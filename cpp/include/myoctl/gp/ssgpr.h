@@ -28,7 +28,7 @@
 
 namespace myoctl::gp {
 
-struct SSGPRSettings {
+struct SSGPRConfig {
   Index n_features = 200;      // F >= 1 random frequencies (2F features)
   Index n_outputs = 1;         // M >= 1
   std::uint64_t seed = 0;      // of the frequencies
@@ -38,7 +38,7 @@ struct SSGPRSettings {
 class SSGPR final : public OnlineRegressor {
  public:
   // The kernel's noise_var must be > 0.
-  SSGPR(const SEKernel& kernel, const SSGPRSettings& settings);
+  SSGPR(const SEKernel& kernel, const SSGPRConfig& settings);
 
   Index n_inputs() const override { return D_; }
   Index n_outputs() const override { return M_; }
@@ -55,7 +55,7 @@ class SSGPR final : public OnlineRegressor {
   double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) const;
 
   const SEKernel& kernel() const { return kernel_; }
-  const SSGPRSettings& settings() const { return settings_; }
+  const SSGPRConfig& settings() const { return settings_; }
   Index n_features() const { return F_; }
   Index n_samples() const { return n_samples_; }
   // The frequencies (F×D), in inverse input units.
@@ -69,7 +69,7 @@ class SSGPR final : public OnlineRegressor {
   void features_into(const VectorRef& x, Eigen::Ref<Vector> phi) const;
 
   SEKernel kernel_;
-  SSGPRSettings settings_;
+  SSGPRConfig settings_;
   Index D_, M_, F_;
   Matrix omega_;   // (F×D)
   double scale_;   // sqrt(σ_f²/F)

@@ -41,7 +41,7 @@ using SparseMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, Eigen::Index>;
 
 enum class SpectralMethod { kAuto, kDense, kArnoldi };
 
-struct SpectralRadiusOptions {
+struct SpectralRadiusConfig {
   SpectralMethod method = SpectralMethod::kAuto;
   Index dense_max_size = 300;  // kAuto uses kDense up to this size
   Index krylov_dim = 60;       // Arnoldi basis size m per cycle, >= 8
@@ -62,6 +62,6 @@ struct SpectralRadiusResult {
 // Throws std::invalid_argument for a non-square W or bad options and
 // std::runtime_error if the Arnoldi iteration does not converge (kArnoldi, or
 // kAuto above the dense fallback size).
-SpectralRadiusResult spectral_radius(const SparseMatrix& W, const SpectralRadiusOptions& options = {});
+SpectralRadiusResult spectral_radius(const SparseMatrix& W, const SpectralRadiusConfig& options = {});
 
 }  // namespace myoctl::reservoir

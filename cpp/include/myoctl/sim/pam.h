@@ -56,7 +56,7 @@ namespace myoctl::sim {
 // muscle of 10 mm inner diameter (the size the papers' arms use); every
 // bundled PAM model sets its own in MJCF text "pam:defaults" and, per muscle,
 // "pam:<actuator name>" (keys in parentheses, see pam_params_from_keys).
-struct PamParams {
+struct PamConfig {
   double radius = 0.005;              // (radius_m) r0, bladder radius at rest length, m, > 0
   double braid_angle = 0.4014;        // (braid_angle_deg) theta0 at rest length, rad, in (0, 54.7 deg)
   double rest_length = 0.25;          // (rest_length_m) L0, m, > 0
@@ -80,21 +80,21 @@ const std::vector<std::string>& pam_param_keys();
 // `base` with the keys of `keys` applied (braid angle in degrees in the text);
 // an unknown key or a value out of its range raises std::invalid_argument
 // naming `field` and listing the known keys.
-PamParams pam_params_from_keys(const std::map<std::string, double>& keys, const PamParams& base,
+PamConfig pam_params_from_keys(const std::map<std::string, double>& keys, const PamConfig& base,
                                const std::string& field);
 
 // Checks every range above; throws std::invalid_argument naming `field`.
-void validate_pam_params(const PamParams& p, const std::string& field);
+void validate_pam_params(const PamConfig& p, const std::string& field);
 
 // eps_max = (1 - sqrt(b / a)) / k, where the static force reaches zero.
-double pam_max_contraction(const PamParams& p);
+double pam_max_contraction(const PamConfig& p);
 
 // F_static (N, >= 0) at gauge pressure `pressure_bar` (clamped to >= 0) and
 // contraction `contraction`; 0 for contraction >= eps_max.
-double pam_static_force(const PamParams& p, double pressure_bar, double contraction);
+double pam_static_force(const PamConfig& p, double pressure_bar, double contraction);
 
 // F_passive (N, >= 0): passive_stiffness * max(0, -contraction).
-double pam_passive_force(const PamParams& p, double contraction);
+double pam_passive_force(const PamConfig& p, double contraction);
 
 // The state and the force of a set of PAMs, stepped with the physics.
 //
@@ -106,10 +106,10 @@ class PamBank {
  public:
   // `params` one per muscle; `physics_dt` > 0 s; `home_lengths` (dim
   // params.size()) the transmission lengths at the home posture, m.
-  PamBank(std::vector<PamParams> params, double physics_dt, const VectorRef& home_lengths);
+  PamBank(std::vector<PamConfig> params, double physics_dt, const VectorRef& home_lengths);
 
   Index size() const { return static_cast<Index>(params_.size()); }
-  const PamParams& params(Index i) const { return params_.at(static_cast<std::size_t>(i)); }
+  const PamConfig& params(Index i) const { return params_.at(static_cast<std::size_t>(i)); }
   double physics_dt() const { return dt_; }
   // The valve dead time of muscle i in physics steps.
   int valve_dead_time_steps(Index i) const { return valve_.delay(i); }
@@ -138,7 +138,7 @@ class PamBank {
   const Vector& cable_offsets() const { return offset_; }
 
  private:
-  std::vector<PamParams> params_;
+  std::vector<PamConfig> params_;
   double dt_;
   Vector offset_, eps_max_, alpha_in_, alpha_out_;  // per muscle constants
   CommandDelay valve_;

@@ -145,7 +145,7 @@ class Plant {
   // (i in [0, n_pams), else std::invalid_argument naming "pam index").
   Index n_pams() const { return description_.n_pams(); }
   const std::vector<Index>& pam_commands() const { return description_.pam_commands(); }
-  const PamParams& pam_params(Index i) const { return description_.pam_params(i); }
+  const PamConfig& pam_params(Index i) const { return description_.pam_params(i); }
   // The workspace the model states ("myoctl_workspace"; zeros if none) and
   // the index of the marker it is about (-1 when the model has no marker).
   const Vector& stated_workspace() const { return description_.stated_workspace(); }

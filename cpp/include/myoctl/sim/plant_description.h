@@ -112,9 +112,9 @@ class PlantDescription {
   const std::vector<Index>& pam_commands() const { return pam_commands_; }
   // Parameters of PAM i ("pam:defaults" overridden by "pam:<actuator>");
   // i outside [0, n_pams) raises std::invalid_argument naming "pam index".
-  const PamParams& pam_params(Index i) const;
+  const PamConfig& pam_params(Index i) const;
   // All of them (n_pams).
-  const std::vector<PamParams>& all_pam_params() const { return pam_params_; }
+  const std::vector<PamConfig>& all_pam_params() const { return pam_params_; }
 
   // --- markers, joints, cameras, sensors ---
   Index n_markers() const { return static_cast<Index>(markers_.size()); }
@@ -169,7 +169,7 @@ class PlantDescription {
   std::vector<ActuatorKind> command_kinds_;
   Vector command_min_, command_max_, home_command_, home_lengths_, workspace_;
   std::vector<Index> pam_commands_;
-  std::vector<PamParams> pam_params_;
+  std::vector<PamConfig> pam_params_;
   std::vector<Marker> markers_;
   std::vector<std::string> marker_names_, joint_names_, camera_names_;
   std::vector<int> joint_ids_, joint_qpos_, joint_dof_;

@@ -33,7 +33,7 @@
 namespace myoctl::vision {
 
 // libapriltag's detector parameters (apriltag.h documents each in detail).
-struct DetectorSettings {
+struct DetectorConfig {
   // quad_decimate, >= 1: find quads on an image decimated by this factor
   // (faster, slightly less accurate corners; decoding stays full resolution).
   double decimate = 1.0;
@@ -95,7 +95,7 @@ class AprilTagTracker {
   // K(2,2) = 1); dist: OpenCV distortion coefficients (empty, 4, 5, 8, 12 or
   // 14 values). Bad arguments -> std::invalid_argument naming them.
   AprilTagTracker(const std::string& family, double tag_size, const Eigen::Matrix3d& K,
-                  const Eigen::VectorXd& dist = Eigen::VectorXd(), const DetectorSettings& settings = {});
+                  const Eigen::VectorXd& dist = Eigen::VectorXd(), const DetectorConfig& settings = {});
   ~AprilTagTracker();
   AprilTagTracker(const AprilTagTracker&) = delete;
   AprilTagTracker& operator=(const AprilTagTracker&) = delete;
@@ -104,7 +104,7 @@ class AprilTagTracker {
   double tag_size() const { return tag_size_; }
   const Eigen::Matrix3d& camera_matrix() const { return K_; }
   const Eigen::VectorXd& distortion() const { return dist_; }
-  const DetectorSettings& settings() const { return settings_; }
+  const DetectorConfig& settings() const { return settings_; }
 
   // Tag size for one id (m, > 0), overriding the default.
   void set_tag_size(int id, double tag_size);
@@ -131,7 +131,7 @@ class AprilTagTracker {
   double tag_size_ = 0.0;
   Eigen::Matrix3d K_;
   Eigen::VectorXd dist_;
-  DetectorSettings settings_;
+  DetectorConfig settings_;
   std::map<int, double> tag_sizes_;
   std::unique_ptr<Impl> impl_;
   mutable std::mutex mutex_;  // one detect() at a time (the detector keeps scratch state); guards tag_sizes_

@@ -34,11 +34,11 @@ struct MarkerSpec {
 // with a bad id or size, -> std::invalid_argument naming it.
 std::vector<MarkerSpec> tagged_markers(const mjModel& model);
 
-struct MarkerObserverSettings {
+struct MarkerObserverConfig {
   std::string family = "tag36h11";
   GlBackend backend = GlBackend::kAuto;
-  DetectorSettings detector;
-  RenderSettings render;
+  DetectorConfig detector;
+  RenderConfig render;
   // Resolve the flip ambiguity of a tag towards its pose in the previous
   // frame where it was seen (the last observe() only).
   bool use_previous_pose = true;
@@ -72,10 +72,10 @@ class MarkerObserver {
   // site names, no markers at all, and what OffscreenRenderer and
   // AprilTagTracker throw.
   MarkerObserver(sim::Plant& plant, int camera, int width, int height, std::vector<MarkerSpec> markers = {},
-                 const MarkerObserverSettings& settings = {});
+                 const MarkerObserverConfig& settings = {});
   // The same with the camera given by name.
   MarkerObserver(sim::Plant& plant, const std::string& camera, int width, int height,
-                 std::vector<MarkerSpec> markers = {}, const MarkerObserverSettings& settings = {});
+                 std::vector<MarkerSpec> markers = {}, const MarkerObserverConfig& settings = {});
 
   // Renders the plant's current state, detects and returns the frame.
   MarkerFrame observe();
@@ -91,7 +91,7 @@ class MarkerObserver {
 
  private:
   sim::Plant& plant_;
-  MarkerObserverSettings settings_;
+  MarkerObserverConfig settings_;
   std::vector<MarkerSpec> markers_;
   std::vector<int> sites_;                // site id per marker
   std::map<int, std::size_t> by_tag_id_;  // tag id -> marker index

@@ -26,7 +26,7 @@
 
 namespace myoctl::vision {
 
-struct RenderSettings {
+struct RenderConfig {
   // Draw the model's sites. Off by default: a marker site drawn at the centre
   // of its tag would cover the tag's code.
   bool show_sites = false;
@@ -52,7 +52,7 @@ class OffscreenRenderer {
   // std::runtime_error naming every backend tried when no GL context opens,
   // or with MuJoCo's message when mjr_makeContext fails.
   OffscreenRenderer(sim::Plant& plant, int width, int height, GlBackend backend = GlBackend::kAuto,
-                    const RenderSettings& settings = {});
+                    const RenderConfig& settings = {});
   ~OffscreenRenderer();
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
@@ -101,7 +101,7 @@ class OffscreenRenderer {
   sim::Plant& plant_;
   int width_ = 0;
   int height_ = 0;
-  RenderSettings settings_;
+  RenderConfig settings_;
   std::unique_ptr<GlContext> gl_;
   std::unique_ptr<GlState> state_;  // destroyed before gl_ (declared after it)
   std::vector<unsigned char> rgb_flipped_;  // scratch: bottom-to-top rows from GL

@@ -31,20 +31,16 @@ void bind_control(py::module_& m) {
                      "False: the 'no ESN' ablation (the reservoir's input, i.e. the instantaneous sensors, as state)")
       .def_readwrite("feed_command", &TrackingLearnerConfig::feed_command,
                      "the executed command (normalised to [-1, 1]) is part of the reservoir input (paper §V-B)")
-      .def_readwrite("n_units", &TrackingLearnerConfig::n_units)
-      .def_readwrite("spectral_radius", &TrackingLearnerConfig::spectral_radius)
-      .def_readwrite("input_scale", &TrackingLearnerConfig::input_scale)
-      .def_readwrite("sparsity", &TrackingLearnerConfig::sparsity)
-      .def_readwrite("leak_rate", &TrackingLearnerConfig::leak_rate)
-      .def_readwrite("esn_substeps", &TrackingLearnerConfig::esn_substeps, "reservoir updates per control step")
-      .def_readwrite("kernel", &TrackingLearnerConfig::kernel)
-      .def_readwrite("max_models", &TrackingLearnerConfig::max_models)
-      .def_readwrite("max_points", &TrackingLearnerConfig::max_points, "points per local GP")
-      .def_readwrite("min_closeness", &TrackingLearnerConfig::min_closeness)
-      .def_readwrite("n_pred", &TrackingLearnerConfig::n_pred)
-      .def_readwrite("delay", &TrackingLearnerConfig::delay, "control steps")
-      .def_readwrite("max_displacement", &TrackingLearnerConfig::max_displacement, "task units (m)")
-      .def_readwrite("seed", &TrackingLearnerConfig::seed);
+      .def_readwrite("esn", &TrackingLearnerConfig::esn,
+                     "the reservoir (reservoir.EsnConfig; n_inputs is set by the learner)")
+      .def_readwrite("esn_substeps", &TrackingLearnerConfig::esn_substeps, "reservoir updates per control step, >= 1")
+      .def_readwrite("kernel", &TrackingLearnerConfig::kernel, "SE: the paper's GPs; LINEAR: the 'no GP' ablation")
+      .def_readwrite("gps", &TrackingLearnerConfig::gps,
+                     "the local GPs (gp.LocalGPSetConfig; n_inputs, n_outputs are set by the learner)")
+      .def_readwrite("delay", &TrackingLearnerConfig::delay,
+                     "control steps between a command and the displacement it is paired with, >= 1")
+      .def_readwrite("max_displacement", &TrackingLearnerConfig::max_displacement,
+                     "largest wanted displacement, task units (m), >= 0; 0: set from the collected data");
 
   py::class_<GoalBabblingConfig>(m, "GoalBabblingConfig", "The learning schedule (see GoalBabbling).")
       .def(py::init<>())

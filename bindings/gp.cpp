@@ -517,7 +517,39 @@ Returns
 
 }  // namespace
 
+namespace {
+
+// LocalGPSetConfig (local_gp_set.h), bound once: defaults come from the struct.
+void bind_local_gp_set_config(py::module_& m) {
+  py::class_<LocalGPSetConfig>(m, "LocalGPSetConfig", "Settings of a LocalGPSet (local_gp_set.h); defaults as listed.")
+      .def(py::init<>())
+      .def_readwrite("max_models", &LocalGPSetConfig::max_models, "maximum number of local models K_max, >= 1")
+      .def_readwrite("max_points_per_model", &LocalGPSetConfig::max_points_per_model,
+                     "points N_max per local model, >= 1 (then replacement by the drop policy)")
+      .def_readwrite("min_closeness", &LocalGPSetConfig::min_closeness,
+                     "in [0, 1]: a point less close than this to every model opens a new one")
+      .def_readwrite("n_pred", &LocalGPSetConfig::n_pred, "models blended per prediction, 1 <= n_pred <= max_models")
+      .def_readwrite("n_outputs", &LocalGPSetConfig::n_outputs, "output dimension M, >= 1")
+      .def_readwrite("n_inputs", &LocalGPSetConfig::n_inputs, "input dimension D; 0 takes the kernel's")
+      .def_property(
+          "mode", [](const LocalGPSetConfig& c) { return to_string(c.mode); },
+          [](LocalGPSetConfig& c, const std::string& v) { c.mode = parse_update_mode("mode", v); },
+          "update mode of every local IncrementalGP: 'inverse' (the paper's) or 'cholesky'")
+      .def_property(
+          "drop", [](const LocalGPSetConfig& c) { return to_string(c.drop); },
+          [](LocalGPSetConfig& c, const std::string& v) { c.drop = parse_drop_policy("drop", v); },
+          "which point a full local model replaces")
+      .def_readwrite("refactor_every", &LocalGPSetConfig::refactor_every,
+                     "rebuild a local model after this many updates, >= 0 (0: only the drift check)")
+      .def_readwrite("check_tolerance", &LocalGPSetConfig::check_tolerance, "threshold of the drift check, > 0")
+      .def_readwrite("variance_floor", &LocalGPSetConfig::variance_floor,
+                     "lower bound on the predictive variance, >= 0 (squared output units)");
+}
+
+}  // namespace
+
 void bind_gp(py::module_& m) {
+  bind_local_gp_set_config(m);
   bind_kernels(m);
   bind_models(m);
   bind_fitting(m);

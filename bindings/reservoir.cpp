@@ -545,7 +545,31 @@ variances : ndarray, shape (T,)
 
 }  // namespace
 
+namespace {
+
+// EsnConfig (echo_state_network.h), bound once: defaults come from the struct.
+void bind_esn_config(py::module_& m) {
+  py::class_<EsnConfig>(m, "EsnConfig", "Settings of an echo state network (echo_state_network.h).")
+      .def(py::init<>())
+      .def_readwrite("n_inputs", &EsnConfig::n_inputs, "input channels, >= 1")
+      .def_readwrite("n_units", &EsnConfig::n_units, "reservoir size N, >= 1")
+      .def_readwrite("spectral_radius", &EsnConfig::spectral_radius, "max |eig(W)| after scaling, > 0")
+      .def_readwrite("input_scale", &EsnConfig::input_scale, "W_in entries uniform in [-s, s], >= 0")
+      .def_readwrite("sparsity", &EsnConfig::sparsity, "fraction of non-zero recurrent weights, in (0, 1]")
+      .def_readwrite("leak_rate", &EsnConfig::leak_rate, "leak a in (0, 1]; 1 = no leak integration")
+      .def_property(
+          "activation", [](const EsnConfig& c) { return activation_name(c.activation); },
+          [](EsnConfig& c, const std::string& v) { c.activation = parse_activation(v); }, "'tanh', 'fermi' or 'linear'")
+      .def_readwrite("n_feedback", &EsnConfig::n_feedback, "fed-back output channels, >= 0")
+      .def_readwrite("feedback_scale", &EsnConfig::feedback_scale, "W_fb entries uniform in [-s, s], >= 0")
+      .def_readwrite("bias_scale", &EsnConfig::bias_scale, "bias entries uniform in [-s, s], >= 0")
+      .def_readwrite("seed", &EsnConfig::seed, "seed of all random weights");
+}
+
+}  // namespace
+
 void bind_reservoir(py::module_& m) {
+  bind_esn_config(m);
   bind_esn(m);
   bind_pca(m);
   bind_blr(m);

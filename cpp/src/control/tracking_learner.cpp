@@ -12,18 +12,30 @@
 
 namespace myoctl::control {
 
+gp::LocalGPSetConfig tracking_gp_defaults() {
+  gp::LocalGPSetConfig g;
+  g.max_models = 50;
+  g.max_points_per_model = 300;
+  g.min_closeness = 0.4;
+  g.n_pred = 3;
+  return g;
+}
+
 void validate(const TrackingLearnerConfig& c) {
-  check_at_least("n_units", c.n_units, 1);
-  check_positive("spectral_radius", c.spectral_radius);
-  check_non_negative("input_scale", c.input_scale);
-  if (!(c.sparsity > 0.0 && c.sparsity <= 1.0)) throw_argument_error("sparsity", "must be in (0, 1], got " + std::to_string(c.sparsity));
-  if (!(c.leak_rate > 0.0 && c.leak_rate <= 1.0)) throw_argument_error("leak_rate", "must be in (0, 1], got " + std::to_string(c.leak_rate));
+  try {
+    reservoir::validate(c.esn);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("esn.") + e.what());
+  }
   check_at_least("esn_substeps", c.esn_substeps, 1);
-  check_at_least("max_models", c.max_models, 1);
-  check_at_least("max_points", c.max_points, 1);
-  check_in_range("min_closeness", c.min_closeness, 0.0, 1.0);
-  check_at_least("n_pred", c.n_pred, 1);
-  if (c.n_pred > c.max_models) throw_argument_error("n_pred", "must be <= max_models (" + std::to_string(c.max_models) + "), got " + std::to_string(c.n_pred));
+  check_at_least("gps.max_models", c.gps.max_models, 1);
+  check_at_least("gps.max_points_per_model", c.gps.max_points_per_model, 1);
+  check_in_range("gps.min_closeness", c.gps.min_closeness, 0.0, 1.0);
+  check_at_least("gps.n_pred", c.gps.n_pred, 1);
+  if (c.gps.n_pred > c.gps.max_models) {
+    throw_argument_error("gps.n_pred", "must be <= gps.max_models (" + std::to_string(c.gps.max_models) + "), got " +
+                                           std::to_string(c.gps.n_pred));
+  }
   check_at_least("delay", c.delay, 1);
   check_non_negative("max_displacement", c.max_displacement);
 }
@@ -47,16 +59,10 @@ TrackingLearner::TrackingLearner(Index n_sensors, Index n_task, const VectorRef&
   const Index n_in = n_sensors + (config_.feed_command ? command_min.size() : 0);
   n_state_ = n_in;  // no reservoir: its input is the state
   if (config_.use_esn) {
-    reservoir::EsnConfig e;
+    reservoir::EsnConfig e = config_.esn;
     e.n_inputs = n_in;
-    e.n_units = config_.n_units;
-    e.spectral_radius = config_.spectral_radius;
-    e.input_scale = config_.input_scale;
-    e.sparsity = config_.sparsity;
-    e.leak_rate = config_.leak_rate;
-    e.seed = config_.seed;
     esn_ = std::make_unique<reservoir::EchoStateNetwork>(e);
-    n_state_ = config_.n_units;
+    n_state_ = e.n_units;
   }
   sensor_mean_ = Vector::Zero(n_sensors);
   sensor_scale_ = Vector::Ones(n_sensors);
@@ -192,11 +198,7 @@ std::unique_ptr<gp::Kernel> TrackingLearner::ridge_kernel(const gp::Kernel& loca
 
 std::unique_ptr<gp::LocalGPSet> TrackingLearner::make_gp_set(const TrackingLearnerConfig& config, Index n_inputs,
                                                              Index n_outputs, const gp::Kernel& kernel) {
-  gp::LocalGPSetConfig s;
-  s.max_models = config.max_models;
-  s.max_points_per_model = config.max_points;
-  s.min_closeness = config.min_closeness;
-  s.n_pred = config.n_pred;
+  gp::LocalGPSetConfig s = config.gps;
   s.n_outputs = n_outputs;
   s.n_inputs = n_inputs;
   return std::make_unique<gp::LocalGPSet>(kernel, s);

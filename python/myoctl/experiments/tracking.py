@@ -291,19 +291,23 @@ def babbling_config(cfg: TrackingConfig, seed: int) -> control.GoalBabblingConfi
     c = control.GoalBabblingConfig()
     lc = c.learner
     L, P = cfg.learner, cfg.plant
-    lc.n_units = L.n_units
-    lc.spectral_radius = L.spectral_radius
-    lc.input_scale = L.input_scale
-    lc.sparsity = L.sparsity
+    esn = lc.esn
+    esn.n_units = L.n_units
+    esn.spectral_radius = L.spectral_radius
+    esn.input_scale = L.input_scale
+    esn.sparsity = L.sparsity
+    esn.seed = seed
+    lc.esn = esn
+    gps = lc.gps
+    gps.max_models = L.max_models
+    gps.max_points_per_model = L.max_points
+    gps.n_pred = L.n_pred
+    gps.min_closeness = L.min_closeness
+    lc.gps = gps
     lc.feed_command = L.feed_command
     lc.esn_substeps = P.esn_substeps
-    lc.max_models = L.max_models
-    lc.max_points = L.max_points
-    lc.n_pred = L.n_pred
     lc.delay = L.delay
-    lc.min_closeness = L.min_closeness
     lc.max_displacement = L.max_displacement
-    lc.seed = seed
     lc.use_esn = cfg.variant != "no_esn"
     lc.kernel = control.InverseKernel.LINEAR if cfg.variant == "no_gp" else control.InverseKernel.SE
     c.learner = lc

@@ -32,13 +32,13 @@ struct ToyArm {
 
 GoalBabblingConfig config(InverseKernel kernel, bool random_babbling) {
   GoalBabblingConfig c;
-  c.learner.n_units = 20;
+  c.learner.esn.n_units = 20;
   c.learner.delay = 2;
   c.learner.kernel = kernel;
-  c.learner.max_models = 4;
-  c.learner.max_points = 15;  // so babbling fills the models and replaces points
-  c.learner.n_pred = 2;
-  c.learner.min_closeness = 0.6;
+  c.learner.gps.max_models = 4;
+  c.learner.gps.max_points_per_model = 15;  // so babbling fills the models and replaces points
+  c.learner.gps.n_pred = 2;
+  c.learner.gps.min_closeness = 0.6;
   c.warmup_steps = 10;
   c.opt_obs = 30;
   c.fit_evaluations = 20;

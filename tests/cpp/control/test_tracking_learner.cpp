@@ -15,12 +15,12 @@ namespace {
 
 TrackingLearnerConfig small_config(int delay) {
   TrackingLearnerConfig c;
-  c.n_units = 20;
+  c.esn.n_units = 20;
   c.esn_substeps = 2;
   c.delay = delay;
-  c.max_models = 4;
-  c.max_points = 50;
-  c.n_pred = 2;
+  c.gps.max_models = 4;
+  c.gps.max_points_per_model = 50;
+  c.gps.n_pred = 2;
   c.max_displacement = 0.05;
   return c;
 }

@@ -47,29 +47,27 @@ namespace myoctl::control {
 
 enum class InverseKernel { kSE, kLinear };
 
+// The tracking paper's local-GP sizes (its Table I ranges), not LocalGPSet's
+// generic defaults; n_inputs and n_outputs are set by the learner.
+gp::LocalGPSetConfig tracking_gp_defaults();
+
 struct TrackingLearnerConfig {
-  // --- reservoir (tracking paper Eq. 1) ---
-  bool use_esn = true;           // false: the "no ESN" ablation (the reservoir's input instead of its state)
-  bool feed_command = false;     // the executed command is part of the reservoir input (paper §V-B)
-  Index n_units = 100;           // reservoir units, >= 1
-  double spectral_radius = 0.9;  // > 0
-  double input_scale = 1.0;      // >= 0
-  double sparsity = 0.1;         // in (0, 1]
-  double leak_rate = 1.0;        // in (0, 1]
-  int esn_substeps = 2;          // reservoir updates per control step (esn_dt = control_dt / substeps), >= 1
-  // --- local GPs (Nguyen-Tuong) ---
+  bool use_esn = true;        // false: the "no ESN" ablation (the reservoir's input instead of its state)
+  bool feed_command = false;  // the executed command is part of the reservoir input (paper §V-B)
+  // The reservoir (tracking paper Eq. 1): n_units, spectral_radius, input
+  // scale, sparsity, leak, activation, seed (of the weights). n_inputs is set
+  // by the learner (n_sensors, + n_commands with feed_command).
+  reservoir::EsnConfig esn;
+  int esn_substeps = 2;       // reservoir updates per control step (esn_dt = control_dt / substeps), >= 1
   InverseKernel kernel = InverseKernel::kSE;  // kLinear: the "no GP" ablation (local ridge with a bias, SE locality)
-  Index max_models = 50;          // >= 1
-  Index max_points = 300;         // per local model, >= 1 (then Sherman–Morrison replacement)
-  double min_closeness = 0.4;     // in [0, 1]
-  Index n_pred = 3;               // models blended per prediction, >= 1
-  // --- timing ---
-  int delay = 1;                  // control steps between a command and the displacement it is paired with, >= 1
+  // The local GPs (Nguyen-Tuong): max_models, max_points_per_model (then
+  // Sherman–Morrison replacement), min_closeness, n_pred, update mode.
+  gp::LocalGPSetConfig gps = tracking_gp_defaults();
+  int delay = 1;              // control steps between a command and the displacement it is paired with, >= 1
   // Largest wanted displacement asked of the model, in task units (m), >= 0;
   // 0: set by the schedule from the displacements seen while collecting the
   // hyperparameter data (GoalBabbling uses their 90th percentile).
   double max_displacement = 0.0;
-  std::uint64_t seed = 0;         // reservoir weights
 };
 
 // Throws std::invalid_argument naming the first field out of range.

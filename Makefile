@@ -45,7 +45,7 @@ test: build
 demo: venv
 	$(VPY) -m pip install -q --no-build-isolation .
 	$(VENV)/bin/myoctl run $(DEMO_RUN) --out $(DEMO_OUT)
-	@echo "demo: result.json and the figures (tracking_laps.png, tracking_xy.png, learning_curve.png) are in $(abspath $(DEMO_OUT))"
+	@echo "demo: result.json, config.toml and the figures are in $(abspath $(DEMO_OUT)); myoctl run tracking --help lists the settings"
 	@echo "demo: the Python package is in $(abspath $(VENV)); try: $(VENV)/bin/myoctl list"
 
 # Builds from a copy of the tracked files so the packages land in build/deb/.

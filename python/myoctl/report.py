@@ -256,10 +256,11 @@ def _headline(entry: dict) -> str:
         bits = []
         for key in (metric,) + tuple(k for k in spec.table_metrics if k != metric):
             m, sd, n = _stats([_lookup(d["metrics"], key) for d in g["docs"]])
-            if n:
-                bits.append(f"{key} {m:.4g} ± {sd:.2g}")
+            if n:  # a value equal over the seeds (a reference line) has no spread to show
+                bits.append(f"{key} {m:.4g}" + (f" ± {sd:.2g}" if sd > 1e-9 * abs(m) else ""))
         seeds = sorted(d["seed"] for d in g["docs"])
-        parts.append(f"{cell_label(g['cell'])}: {', '.join(bits)} (n={len(seeds)})")
+        label = cell_label(g["cell"]) if g["cell"] else "all seeds"
+        parts.append(f"{label}: {', '.join(bits)} (n={len(seeds)})")
     return "; ".join(parts)
 
 

@@ -287,8 +287,8 @@ def _summary_figure(out: str, rows: list[dict], grid_keys: list[str], metrics: l
                     ax.plot(x_i + off + np.asarray(jitter), vals, ".", color="0.55", ms=4, zorder=1)
                     ax.errorbar(x_i + off, m, yerr=s, fmt="o", color=f"C{s_i}", capsize=4, zorder=2,
                                 label=label if x_i == 0 else None)
-            for r_i, (label, key) in enumerate(reference_lines.get(metric, ())):
-                m, _, n = _mean_sd([r.get(key) for r in rows])
+            for r_i, (label, ref_key) in enumerate(reference_lines.get(metric, ())):
+                m, _, n = _mean_sd([r.get(ref_key) for r in rows])
                 if n:
                     ax.axhline(m, color=("tab:red", "tab:green", "tab:purple")[r_i % 3], ls=(":", "--", "-.")[r_i % 3],
                                lw=1, label=label, zorder=0)

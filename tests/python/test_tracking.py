@@ -192,3 +192,14 @@ def test_learner_config_nests_the_reservoir_and_local_gp_configs_with_their_defa
     g.learner.esn.n_units = 0
     with pytest.raises(ValueError, match="esn.n_units"):
         control.GoalBabbling(2, 2, np.zeros(2), np.ones(2), np.zeros((1, 2)), g)
+
+
+def test_pam_arm_can_sense_pressures_and_tensions_and_other_arms_refuse():
+    cfg = with_overrides(tracking.quick(tracking.REAL), {
+        "sensing.proprioception": "pressures_tensions", "babbling.learn_steps": 100, "babbling.warmup_steps": 20,
+        "babbling.opt_obs": 40, "babbling.fit_window_steps": 5, "learner.n_units": 20, "evaluation.laps": 1,
+        "evaluation.eval_laps": 1, "evaluation.video_laps": 1, "trajectory.n_points": 20})
+    r = tracking.run(cfg, seed=0)
+    assert np.isfinite(r["metrics"]["rmse_m"])
+    with pytest.raises(ValueError, match="every command is a PAM"):
+        tracking.run(tiny_config(**{"sensing.proprioception": "pressures_tensions"}), seed=0)

@@ -61,6 +61,10 @@ class SensingConfig(Config):
     camera_name: str = setting("floor_camera", doc="model camera that sees the hand's tag ('' = none)")
     image_width: int = setting(640, unit="px", range="[16, 4096]", doc="camera image width")
     image_height: int = setting(480, unit="px", range="[16, 4096]", doc="camera image height")
+    proprioception: str = setting("lengths", choices=("lengths", "pressures_tensions"),
+                                  doc="what the learner senses of its actuators: their lengths (the Hill arms' "
+                                      "muscle lengths), or, as the paper's real PAM arm, the PAM pressures (bar) "
+                                      "and cable tensions (N; exact: the plant models no tension sensor)")
     marker_noise_m: float = setting(0.0, unit="m", range="[0, 1]",
                                     doc="hand marker noise, std per axis (0 and length_noise_m 0: the model's own "
                                         "noise; the tracking arms have none, like the paper's simulation)")
@@ -180,9 +184,12 @@ SIM2 = with_overrides(SIM1, {  # arm6_muscle12: 6-DOF arm, 12 Hill muscles, elli
     "trajectory.semi_major": 0.15, "trajectory.semi_minor": 0.09,
 })
 # The 7-DOF arm with 17 PAMs, a figure 8 with 150 points. Commands are
-# pressures in bar (0..6): the exploration noise is in bar too. The PAM arm
-# hangs at the edge of its reach, so the trajectory is centred on the
-# workspace.
+# pressures in bar (0..6): the exploration noise is in bar too. It senses the
+# PAM lengths; the paper's real arm senses pressures and cable tensions
+# (sensing.proprioception=pressures_tensions), which these settings do not
+# learn from yet (seed 100: 0.99 of the semi-major axis, worse than a still
+# hand). The PAM arm hangs at the edge of its reach, so the trajectory is
+# centred on the workspace.
 REAL = with_overrides(SIM2, {  # preset "pam17"
     "plant.model": "arm7_pam17", "plant.control_dt": 0.1, "learner.input_scale": 0.5,
     "babbling.learn_steps": 15000, "babbling.noise_stddev": 0.5, "babbling.goal_enlarge": 1.3,
@@ -250,6 +257,9 @@ def load_plant(cfg: TrackingConfig, seed: int):
         found = ", ".join(plant.marker_names) or "none"
         raise ValueError(f"plant.model {p.model!r}: no marker site {p.hand_marker!r} (convention: the hand is a "
                          f"site whose name starts with 'marker', named by plant.hand_marker; markers found: {found})")
+    if s.proprioception == "pressures_tensions" and (plant.n_pams == 0 or plant.n_pams != plant.n_commands):
+        raise ValueError(f"sensing.proprioception: 'pressures_tensions' needs a plant whose every command is a PAM "
+                         f"(plant.model {p.model!r} has {plant.n_pams} PAMs for {plant.n_commands} commands)")
     if cfg.sensing.camera:
         marker = plant.markers[plant.marker_names.index(p.hand_marker)]
         if not cfg.sensing.camera_name:
@@ -396,7 +406,8 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
     plant = load_plant(cfg, seed)
     hand = _HandSensor(plant, cfg)
     filmer = _Filmer(plant, cfg, hooks["video"]) if hooks.get("video") is not None else None
-    n_sensors = plant.n_commands
+    pam_sensors = cfg.sensing.proprioception == "pressures_tensions"
+    n_sensors = 2 * plant.n_pams if pam_sensors else plant.n_commands
     relaxed = plant.command_min.copy()
     # The trajectory's centre offset is measured from the relaxed hand (the
     # symmetric hanging arms) or, for an arm whose relaxed posture lies at the
@@ -419,7 +430,11 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
         nonlocal obs
         for k in range(substeps):
             obs = plant.step(command)
-            sensors[k] = obs.actuator_lengths
+            if pam_sensors:
+                sensors[k, :plant.n_pams] = obs.pressures
+                sensors[k, plant.n_pams:] = plant.ground_truth().pam_tensions
+            else:
+                sensors[k] = obs.actuator_lengths
         return hand.position(obs)
 
     bar = _progress_bar(learner.learning_steps_total, f"{cfg.plant.model}/{cfg.variant}/seed{seed}",
@@ -755,6 +770,7 @@ def _rmse_claims(key: str, arm: str, model: str, paper: float) -> tuple:
 # §IV-C: correlation of the reservoir states with the joint positions,
 # velocities and accelerations (≈ 0.9 / 0.3 / 0.2; our reading of the order).
 PAPER_RESERVOIR_CORRELATION = {"position": 0.9, "velocity": 0.3, "acceleration": 0.2}
+_PLURAL = {"position": "positions", "velocity": "velocities", "acceleration": "accelerations"}
 _RESERVOIR_NOTE = ("ρ of a ridge readout from the reservoir states to each joint quantity, fitted on the first half "
                    "of the tracking steps and scored on the second, mean over joints; the paper names the "
                    "quantities, not the estimator, and its three values are read as position / velocity / "
@@ -767,7 +783,7 @@ CLAIMS = (_rmse_claims("sim1", "Sim1 (2-DOF arm, 4 muscles)", "arm2_muscle4", 0.
                         where={"plant.model": "arm6_muscle12", "evaluation.protocol": "paper"},
                         kind="beats", cell={"variant": v}, protocol=_BEATS_NOTE, unit="relative")
                   for v in VARIANTS[1:])
-          + tuple(Claim(f"sim1_reservoir_{k}", f"Sim1: the reservoir state correlates with the joint {k}s",
+          + tuple(Claim(f"sim1_reservoir_{k}", f"Sim1: the reservoir state correlates with the joint {_PLURAL[k]}",
                         f"ρ ≈ {v:g}", f"reservoir_correlation.{k}", ">=", v,
                         where={"plant.model": "arm2_muscle4", "variant": "full", "evaluation.protocol": "paper"},
                         protocol=_RESERVOIR_NOTE)

@@ -4,10 +4,13 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 
+#include "myoctl/core/archive.h"
 #include "myoctl/core/rng.h"
 #include "myoctl/core/types.h"
+#include "myoctl/gp/kernel.h"
 
 namespace myoctl::gp::test {
 
@@ -43,12 +46,47 @@ inline Matrix central_difference(const std::function<Vector(const Vector&)>& f, 
   return J;
 }
 
+// Largest |analytic - central difference| of a kernel's input gradient
+// (cross_grad_x) and hyperparameter gradient (cross_grad_log_params) at x
+// against the rows of X.
+struct KernelGradientErrors {
+  double x = 0.0, log_params = 0.0;
+};
+inline KernelGradientErrors kernel_gradient_errors(const Kernel& k, const Matrix& X, const Vector& x, double h = 1e-6) {
+  const Index N = X.rows();
+  Vector kx(N);
+  k.cross(x, X, kx);
+  Matrix J(N, x.size());
+  k.cross_grad_x(x, X, kx, J);
+  const Matrix Jfd = central_difference([&](const Vector& xx) { Vector o(N); k.cross(xx, X, o); return o; }, x, h);
+  Matrix Jt(N, k.n_params());
+  k.cross_grad_log_params(x, X, Jt);
+  const Matrix Jtfd = central_difference(
+      [&](const Vector& t) { Vector o(N); k.with_log_params(t)->cross(x, X, o); return o; }, k.log_params(), h);
+  return {(J - Jfd).cwiseAbs().maxCoeff(), (Jt - Jtfd).cwiseAbs().maxCoeff()};
+}
+
+// The kernel as load_kernel() reads it back after Kernel::save() to a
+// temporary archive named `name` (removed again).
+inline std::unique_ptr<Kernel> archive_round_trip(const Kernel& k, const std::string& name);
+
 inline double max_rel_error(const Matrix& a, const Matrix& ref) {
   return (a - ref).cwiseAbs().maxCoeff() / std::max(ref.cwiseAbs().maxCoeff(), 1e-300);
 }
 
 inline std::string temp_file(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("myoctl_gp_test_" + name)).string();
+}
+
+inline std::unique_ptr<Kernel> archive_round_trip(const Kernel& k, const std::string& name) {
+  const std::string path = temp_file(name);
+  ArchiveWriter w("KernelOnly", 1);
+  k.save(w, "k.");
+  w.save(path);
+  ArchiveReader r(path, "KernelOnly", 1);
+  std::unique_ptr<Kernel> back = load_kernel(r, "k.");
+  std::filesystem::remove(path);
+  return back;
 }
 
 }  // namespace myoctl::gp::test

@@ -29,21 +29,13 @@ TEST(LinearKernel, GradientsMatchFiniteDifferences) {
   Rng rng(2);
   const Matrix X = test::uniform_matrix(6, 3, -1, 1, rng);
   const Vector x = rng.uniform_vector(3, -1, 1);
-  Vector kx(6);
-  k.cross(x, X, kx);
-  Matrix J(6, 3);
-  k.cross_grad_x(x, X, kx, J);
-  const Matrix Jfd = central_difference([&](const Vector& xx) { Vector o(6); k.cross(xx, X, o); return o; }, x, 1e-6);
-  EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff(), 1e-9);
+  const test::KernelGradientErrors e = test::kernel_gradient_errors(k, X, x);
+  EXPECT_LT(e.x, 1e-9);
+  EXPECT_LT(e.log_params, 1e-9);
   Vector g(3);
   k.self_grad_x(x, g);
   const Matrix gfd = central_difference([&](const Vector& xx) { return Vector::Constant(1, k.self(xx)); }, x, 1e-6);
   EXPECT_LT((g - gfd.row(0).transpose()).cwiseAbs().maxCoeff(), 1e-9);
-  Matrix Jt(6, 2);
-  k.cross_grad_log_params(x, X, Jt);
-  const Matrix Jtfd = central_difference(
-      [&](const Vector& t) { Vector o(6); k.with_log_params(t)->cross(x, X, o); return o; }, k.log_params(), 1e-6);
-  EXPECT_LT((Jt - Jtfd).cwiseAbs().maxCoeff(), 1e-9);
   const Matrix K = k.gram(X);
   const Matrix W = K + Matrix::Identity(6, 6);
   const Vector g2 = k.gram_grad_contract(X, K, W);

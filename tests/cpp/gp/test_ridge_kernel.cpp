@@ -13,8 +13,6 @@
 namespace myoctl::gp {
 namespace {
 
-using test::central_difference;
-
 RidgeKernel example() {
   Vector ell(3);
   ell << 0.5, 1.0, 2.0;
@@ -42,17 +40,9 @@ TEST(RidgeKernel, GradientsMatchFiniteDifferences) {
   Rng rng(4);
   const Matrix X = test::uniform_matrix(6, 3, -1, 1, rng);
   const Vector x = rng.uniform_vector(3, -1, 1);
-  Vector kx(6);
-  k.cross(x, X, kx);
-  Matrix J(6, 3);
-  k.cross_grad_x(x, X, kx, J);
-  const Matrix Jfd = central_difference([&](const Vector& xx) { Vector o(6); k.cross(xx, X, o); return o; }, x, 1e-6);
-  EXPECT_LT((J - Jfd).cwiseAbs().maxCoeff(), 1e-9);
-  Matrix Jt(6, k.n_params());
-  k.cross_grad_log_params(x, X, Jt);
-  const Matrix Jtfd = central_difference(
-      [&](const Vector& t) { Vector o(6); k.with_log_params(t)->cross(x, X, o); return o; }, k.log_params(), 1e-6);
-  EXPECT_LT((Jt - Jtfd).cwiseAbs().maxCoeff(), 1e-9);
+  const test::KernelGradientErrors e = test::kernel_gradient_errors(k, X, x);
+  EXPECT_LT(e.x, 1e-9);
+  EXPECT_LT(e.log_params, 1e-9);
   const Matrix K = k.gram(X);
   const Matrix W = K + Matrix::Identity(6, 6);
   const Vector g = k.gram_grad_contract(X, K, W);
@@ -90,15 +80,9 @@ TEST(RidgeKernel, GPIsRidgeRegressionWithABias) {
 
 TEST(RidgeKernel, RoundTripsThroughAnArchiveAndRejectsBadValues) {
   const RidgeKernel k = example();
-  const std::string path = test::temp_file("ridge_kernel.bin");
-  ArchiveWriter w("KernelOnly", 1);
-  k.save(w, "");
-  w.save(path);
-  ArchiveReader r(path, "KernelOnly", 1);
-  const auto back = load_kernel(r, "");
+  const auto back = test::archive_round_trip(k, "ridge_kernel.bin");
   EXPECT_EQ(back->type(), "RidgeKernel");
   EXPECT_EQ(back->log_params(), k.log_params());
-  std::filesystem::remove(path);
   EXPECT_THROW(RidgeKernel(0.0, 1.0, Vector::Ones(2), 0.1), std::invalid_argument);
   EXPECT_THROW(RidgeKernel(1.0, 0.0, Vector::Ones(2), 0.1), std::invalid_argument);
   EXPECT_THROW(RidgeKernel(1.0, 1.0, Vector::Zero(2), 0.1), std::invalid_argument);

@@ -108,18 +108,12 @@ TEST(SEKernel, BadHyperparametersAreRejectedByName) {
 
 TEST(SEKernel, SavedAndLoadedKernelIsIdentical) {
   const SEKernel k = make_kernel();
-  const std::string path = test::temp_file("se_kernel.bin");
-  ArchiveWriter w("KernelOnly", 1);
-  k.save(w, "k.");
-  w.save(path);
-  ArchiveReader r(path, "KernelOnly", 1);
-  const auto loaded = load_kernel(r, "k.");
+  const auto loaded = test::archive_round_trip(k, "se_kernel.bin");
   EXPECT_EQ(loaded->type(), "SEKernel");
   EXPECT_EQ(loaded->log_params(), k.log_params());
   const auto* se = dynamic_cast<const SEKernel*>(loaded.get());
   ASSERT_NE(se, nullptr);
   EXPECT_EQ(se->lengthscales(), k.lengthscales());
-  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -223,8 +223,7 @@ def _replace_tree(cfg, tree: Mapping[str, Any], prefix: str, root_cls):
 def with_overrides(cfg, overrides: Mapping[str, Any]):
     """A copy of ``cfg`` with dotted keys replaced (values already typed, or
     nested mappings). Every value is checked; unknown keys name the closest."""
-    return _replace_tree(cfg, _nest(overrides) if any("." in k for k in overrides) else dict(overrides), "",
-                         type(cfg))
+    return _replace_tree(cfg, _nest(overrides), "", type(cfg))
 
 
 def from_dict(cls_or_base, tree: Mapping[str, Any]):

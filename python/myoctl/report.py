@@ -25,7 +25,7 @@ from . import experiments
 from .config import to_toml
 from .experiments.base import holds
 from .results import write_text_atomic
-from .sweep import RUNS, SWEEP, cell_label, welch
+from .sweep import RUNS, SWEEP, cell_label, mean_sd, welch
 
 RESULT = "result.json"
 
@@ -95,15 +95,6 @@ def _matches(where: dict, config: dict, preset: str) -> bool:
     return True
 
 
-def _stats(values: list) -> tuple[float, float, int]:
-    v = [float(x) for x in values if x is not None and math.isfinite(float(x))]
-    if not v:
-        return float("nan"), float("nan"), 0
-    m = sum(v) / len(v)
-    sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else 0.0
-    return m, sd, len(v)
-
-
 def _groups(entry: dict) -> list[dict]:
     """Result groups of an entry: a single run, or one group per sweep cell."""
     if entry["kind"] == "run":
@@ -158,7 +149,7 @@ def evaluate_claims(entries: list[dict]) -> list[dict]:
                         if not _matches(dict(claim.where), g["config"], g["preset"]):
                             continue
                         vals = [_lookup(d["metrics"], claim.metric) for d in g["docs"]]
-                        m, sd, n = _stats(vals)
+                        m, sd, n = mean_sd(vals)
                         if n == 0:
                             continue
                         found = True
@@ -166,7 +157,7 @@ def evaluate_claims(entries: list[dict]) -> list[dict]:
                         note = ""
                         if claim.also:
                             key, unit, scale = claim.also
-                            am, asd, an = _stats([_lookup(d["metrics"], key) for d in g["docs"]])
+                            am, asd, an = mean_sd([_lookup(d["metrics"], key) for d in g["docs"]])
                             if an:
                                 note = (f"{scale * am:.3g} {unit}" if an == 1 else
                                         f"{scale * am:.3g} ± {scale * asd:.2g} {unit}")
@@ -197,8 +188,8 @@ def _beats_rows(spec, claim, e, rows) -> bool:
             continue
         a = [_lookup(d["metrics"], claim.metric) for d in rg["docs"]]
         b = [_lookup(d["metrics"], claim.metric) for d in g["docs"]]
-        ma, sa, na = _stats(a)
-        mb, sb, nb = _stats(b)
+        ma, sa, na = mean_sd(a)
+        mb, sb, nb = mean_sd(b)
         _, p = welch([x for x in a if x is not None], [x for x in b if x is not None])
         better = holds(ma, claim.relation, mb)
         held = bool(better and math.isfinite(p) and p < claim.threshold)
@@ -255,7 +246,7 @@ def _headline(entry: dict) -> str:
     for g in _groups(entry):
         bits = []
         for key in (metric,) + tuple(k for k in spec.table_metrics if k != metric):
-            m, sd, n = _stats([_lookup(d["metrics"], key) for d in g["docs"]])
+            m, sd, n = mean_sd([_lookup(d["metrics"], key) for d in g["docs"]])
             if n:  # a value equal over the seeds (a reference line) has no spread to show
                 bits.append(f"{key} {m:.4g}" + (f" ± {sd:.2g}" if sd > 1e-9 * abs(m) else ""))
         seeds = sorted(d["seed"] for d in g["docs"])

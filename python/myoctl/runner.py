@@ -98,7 +98,7 @@ def _swap_into_place(tmp: str, path: str) -> None:
 
 
 def run_to_folder(spec, cfg, seed: int, out: str, *, video: bool = False, figures: bool = True,
-                  progress: bool = True, preset: str = "", extra: Optional[dict] = None) -> dict:
+                  progress: bool = True, preset: str = "") -> dict:
     """Runs ``spec`` with ``cfg`` and ``seed`` into folder ``out``; returns the result document."""
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
@@ -137,8 +137,6 @@ def run_to_folder(spec, cfg, seed: int, out: str, *, video: bool = False, figure
             "machine": machine(),
             "command": sys.argv,
         }
-        if extra:
-            doc.update(extra)
         header = (f"myoctl {spec.name} config{f' (from preset {preset})' if preset else ''}.\n"
                   f"Rerun exactly: myoctl run {spec.name} --config THIS_FILE")
         comments = "".join(f"# {h}\n" for h in header.splitlines())

@@ -215,7 +215,8 @@ def flatten(prefix: str, value: Any, out: dict) -> dict:
     return out
 
 
-def _mean_sd(values: list[float]) -> tuple[float, float, int]:
+def mean_sd(values: Iterable) -> tuple[float, float, int]:
+    """Mean, sample sd and count of the finite values (None and NaN left out)."""
     v = np.asarray([x for x in values if x is not None and math.isfinite(x)], float)
     if len(v) == 0:
         return float("nan"), float("nan"), 0
@@ -246,8 +247,8 @@ def compare(rows: list[dict], grid_keys: list[str], reference: Mapping[str, Any]
             continue
         ref_vals = by_cell[ref_key]
         t, p = welch(ref_vals, vals)
-        m, s, n = _mean_sd(vals)
-        rm, rs, rn = _mean_sd(ref_vals)
+        m, s, n = mean_sd(vals)
+        rm, rs, rn = mean_sd(ref_vals)
         out.append({"metric": metric, "cell": cell, "reference": dict(zip(grid_keys, ref_key)),
                     "mean": m, "sd": s, "n": n, "reference_mean": rm, "reference_sd": rs, "reference_n": rn,
                     "welch_t": t, "welch_p": p})
@@ -282,13 +283,13 @@ def _summary_figure(out: str, rows: list[dict], grid_keys: list[str], metrics: l
                     vals = [v for v in by_x.get(x, []) if v is not None and math.isfinite(v)]
                     if not vals:
                         continue
-                    m, s, _ = _mean_sd(vals)
+                    m, s, _ = mean_sd(vals)
                     jitter = np.linspace(-width / 4, width / 4, len(vals)) if len(vals) > 1 else [0.0]
                     ax.plot(x_i + off + np.asarray(jitter), vals, ".", color="0.55", ms=4, zorder=1)
                     ax.errorbar(x_i + off, m, yerr=s, fmt="o", color=f"C{s_i}", capsize=4, zorder=2,
                                 label=label if x_i == 0 else None)
             for r_i, (label, ref_key) in enumerate(reference_lines.get(metric, ())):
-                m, _, n = _mean_sd([r.get(ref_key) for r in rows])
+                m, _, n = mean_sd([r.get(ref_key) for r in rows])
                 if n:
                     ax.axhline(m, color=("tab:red", "tab:green", "tab:purple")[r_i % 3], ls=(":", "--", "-.")[r_i % 3],
                                lw=1, label=label, zorder=0)
@@ -339,7 +340,7 @@ def summarise(out: str) -> dict:
         sel = [r for r in rows if all(r.get(k) == v for k, v in cell.items())]
         entry = {"cell": cell, "n": len(sel)}
         for m in metrics:
-            mean, sd, n = _mean_sd([r.get(m) for r in sel])
+            mean, sd, n = mean_sd([r.get(m) for r in sel])
             entry[m] = {"mean": mean, "sd": sd, "n": n, "values": [r.get(m) for r in sel]}
         stats.append(entry)
     summary = {"rows": rows, "cells": stats, "comparisons": comparisons, "metrics": metrics}

@@ -1,6 +1,5 @@
 """``myoctl report``: claims beside ours, figures embedded, checked in a real
 browser; the README's result blocks are generated, never typed."""
-import json
 import os
 import re
 import shutil
@@ -10,7 +9,6 @@ import sys
 import pytest
 
 from myoctl import report, sweep
-from myoctl.experiments import tracking
 
 from test_sweep import SPEC, tiny_cfg
 

@@ -125,7 +125,7 @@ GoalBabbling::FitJob GoalBabbling::prepare_fit() {
   if (learner_.config().use_esn) {
     fs.lower.segment(1, learner_.n_gp_inputs() - nt).setConstant(config_.esn_min_lengthscale);
   }
-  if (config_.learner.kernel == InverseKernel::kLinear) job.ridge_from = &learner_;
+  if (config_.learner.kernel == InverseKernel::kLinear) job.ridge_command_range = learner_.command_range();
   return job;
 }
 
@@ -133,11 +133,12 @@ GoalBabbling::FitDone GoalBabbling::run_fit(FitJob job) {
   const auto t0 = std::chrono::steady_clock::now();
   FitDone done;
   done.fit = gp::fit_hyperparameters(job.X, job.U, *job.initial, job.settings);
-  if (job.ridge_from != nullptr) {  // the "no GP" ablation: ridge models, the SE fit's locality
-    const std::unique_ptr<gp::Kernel> ridge = job.ridge_from->ridge_kernel(*done.fit.kernel);
+  if (job.ridge_command_range > 0.0) {  // the "no GP" ablation: ridge models, the SE fit's locality
+    const std::unique_ptr<gp::Kernel> ridge = TrackingLearner::ridge_kernel(*done.fit.kernel, job.ridge_command_range);
     done.fit = gp::fit_hyperparameters(job.X, job.U, *ridge, ridge_settings(*ridge, job.settings));
   }
   done.gps = TrackingLearner::make_gp_set(job.learner, job.n_inputs, job.n_outputs, *done.fit.kernel);
+  done.offset = std::move(job.offset);
   done.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return done;
 }
@@ -155,10 +156,10 @@ gp::HyperparameterFitConfig GoalBabbling::ridge_settings(const gp::Kernel& ridge
   return rs;
 }
 
-void GoalBabbling::configure(FitDone done, const Vector& offset) {
+void GoalBabbling::configure(FitDone done) {
   fit_lml_ = done.fit.log_marginal_likelihood;
   fit_seconds_ = done.seconds;
-  learner_.install_gp_set(std::move(done.gps), offset);
+  learner_.install_gp_set(std::move(done.gps), done.offset);
   if (config_.learn_collected) {
     for (Index i = 0; i < n_opt_; ++i) learner_.learn_pair(opt_X_.row(i).transpose(), opt_U_.row(i).transpose());
     n_learned_ += n_opt_;
@@ -203,10 +204,9 @@ const Vector& GoalBabbling::learn_step(const MatrixRef& sensors, const VectorRef
       }
       if (n_opt_ == config_.opt_obs) {
         FitJob job = prepare_fit();
-        fit_offset_ = job.offset;
         if (config_.fit_window_steps == 0) {
           fit_wait_seconds_ = 0.0;
-          configure(run_fit(std::move(job)), fit_offset_);
+          configure(run_fit(std::move(job)));
         } else {
           fit_future_ = std::async(std::launch::async, &GoalBabbling::run_fit, std::move(job));
           fit_step_ = 0;
@@ -222,7 +222,7 @@ const Vector& GoalBabbling::learn_step(const MatrixRef& sensors, const VectorRef
         const auto t0 = std::chrono::steady_clock::now();
         FitDone done = fit_future_.get();  // rethrows an exception of the fit
         fit_wait_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        configure(std::move(done), fit_offset_);
+        configure(std::move(done));
       }
       return learner_.record_command(random_command());
     }

@@ -181,18 +181,16 @@ std::unique_ptr<gp::Kernel> TrackingLearner::initial_kernel(double displacement_
   // unit, so the start lengthscale grows with sqrt(n_units).
   Vector ls = Vector::Constant(n_gp_inputs(), 0.5 * std::sqrt(static_cast<double>(std::max<Index>(n_state_, 1))));
   ls.tail(n_task_).setConstant(displacement_scale);
-  const double range = (cmd_max_ - cmd_min_).maxCoeff();
+  const double range = command_range();
   return std::make_unique<gp::SEKernel>(ls, 0.25 * range * range, 0.01 * range * range);
 }
 
-std::unique_ptr<gp::Kernel> TrackingLearner::ridge_kernel(const gp::Kernel& locality) const {
+std::unique_ptr<gp::Kernel> TrackingLearner::ridge_kernel(const gp::Kernel& locality, double command_range) {
   const auto* se = dynamic_cast<const gp::SEKernel*>(&locality);
-  if (se == nullptr || se->n_inputs() != n_gp_inputs()) {
-    throw_argument_error("locality", "must be an SEKernel on the " + std::to_string(n_gp_inputs()) + " GP inputs");
-  }
-  const double range = (cmd_max_ - cmd_min_).maxCoeff();
-  const double var = 0.25 * range * range;
-  return std::make_unique<gp::RidgeKernel>(var / static_cast<double>(n_gp_inputs()), var, se->lengthscales(),
+  if (se == nullptr) throw_argument_error("locality", "must be an SEKernel, got a " + locality.type());
+  check_positive("command_range", command_range);
+  const double var = 0.25 * command_range * command_range;
+  return std::make_unique<gp::RidgeKernel>(var / static_cast<double>(se->n_inputs()), var, se->lengthscales(),
                                            std::max(se->noise_var(), 1e-6 * var));
 }
 

@@ -118,19 +118,20 @@ class GoalBabbling {
     Vector offset;
     TrackingLearnerConfig learner;
     Index n_inputs = 0, n_outputs = 0;
-    // kLinear: after the SE fit (the locality), the ridge kernel it starts
-    // from is fitted with the locality held (see RidgeKernel).
-    const TrackingLearner* ridge_from = nullptr;  // only its const, thread-safe ridge_kernel()
+    // kLinear (> 0): after the SE fit (the locality), a ridge kernel started
+    // from this command range is fitted with the locality held (RidgeKernel).
+    double ridge_command_range = 0.0;
   };
   struct FitDone {
     gp::HyperparameterFit fit;
     std::unique_ptr<gp::LocalGPSet> gps;
+    Vector offset;  // the job's command offset, handed on
     double seconds = 0.0;
   };
   FitJob prepare_fit();
   static FitDone run_fit(FitJob job);
   static gp::HyperparameterFitConfig ridge_settings(const gp::Kernel& ridge, const gp::HyperparameterFitConfig& se);
-  void configure(FitDone done, const Vector& offset);
+  void configure(FitDone done);
 
   GoalBabblingConfig config_;
   TrackingLearner learner_;
@@ -147,7 +148,6 @@ class GoalBabbling {
   double fit_lml_;
   double fit_seconds_, fit_wait_seconds_;
   int fit_step_ = 0;
-  Vector fit_offset_;
   std::future<FitDone> fit_future_;  // the running fit (kFit only)
   Vector x_pair_, u_pair_;
 };

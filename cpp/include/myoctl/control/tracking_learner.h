@@ -146,10 +146,13 @@ class TrackingLearner {
   // For kLinear it is the start of the locality fit (below).
   std::unique_ptr<gp::Kernel> initial_kernel(double displacement_scale) const;
   // kLinear: the ridge kernel (bias included) whose locality is `locality`'s
-  // lengthscales (a fitted SE kernel of this learner), so its local models
+  // lengthscales (a fitted SE kernel on the GP inputs), so its local models
   // are allocated and blended as the full model's are; start values of the
-  // scale and bias from the command range and input dimension.
-  std::unique_ptr<gp::Kernel> ridge_kernel(const gp::Kernel& locality) const;
+  // scale and bias from `command_range` (the largest command span, > 0) and
+  // the input dimension. Touches no learner: safe off the control thread.
+  static std::unique_ptr<gp::Kernel> ridge_kernel(const gp::Kernel& locality, double command_range);
+  // The largest span command_max - command_min.
+  double command_range() const { return (cmd_max_ - cmd_min_).maxCoeff(); }
   const gp::LocalGPSet& gps() const;
 
   // The state after the last observe(): the reservoir's (dim n_units) or,

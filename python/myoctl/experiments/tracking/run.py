@@ -242,7 +242,7 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
             ctrl_stage.append(before.name.lower())
         if learner.stage == S.FIT and before == S.COLLECT:
             next_tick = time.perf_counter() + cfg.plant.control_dt
-        if learner.stage == control.BabblingStage.BABBLE:
+        if learner.stage == S.BABBLE:
             goal = learner.goal
             goal_start.append(last_goal is None or not np.array_equal(goal, last_goal))
             goal_dist.append(float(np.linalg.norm(pos - goal)))
@@ -317,6 +317,6 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
         "fit_wait_s": learner.fit_wait_seconds,
         "control_dt_s": cfg.plant.control_dt,
     }
-    traces = {"hand_xy": hand_xy, "true_xy": true_xy, "target_xy": target_xy, "trajectory": traj, "goal_dist": np.asarray(goal_dist),
-              "goal_start": np.asarray(goal_start, bool), "points_per_lap": n}
+    traces = {"hand_xy": hand_xy, "true_xy": true_xy, "target_xy": target_xy, "trajectory": traj,
+              "goal_dist": np.asarray(goal_dist), "goal_start": np.asarray(goal_start, bool), "points_per_lap": n}
     return {"metrics": metrics, "timing": timing, "traces": traces}

@@ -421,6 +421,10 @@ shadows : bool
     llvmpipe they cost about 20x a plain frame).
 reflections : bool
     Planar reflections of reflective materials.
+config : RenderConfig
+    The second form, ``OffscreenRenderer(plant, width, height, config=...,
+    backend="auto")``: every render setting from one RenderConfig (whose
+    defaults are the keywords' defaults above).
 
 Raises
 ------
@@ -453,6 +457,15 @@ thread waits for the frame instead of changing the scene under it.
            py::arg("plant"), py::arg("width"), py::arg("height"), py::arg("backend") = to_string(GlBackend::kAuto),
            py::arg("show_sites") = kRender.show_sites, py::arg("samples") = kRender.samples,
            py::arg("shadows") = kRender.shadows, py::arg("reflections") = kRender.reflections, py::keep_alive<1, 2>())
+      .def(py::init([](sim::Plant& plant, int width, int height, const RenderConfig& config, const std::string& backend) {
+             const GlBackend b = parse_gl_backend(backend);
+             ObjectLock lock(plant);
+             return std::make_unique<OffscreenRenderer>(plant, width, height, b, config);
+           }),
+           py::arg("plant"), py::arg("width"), py::arg("height"), py::kw_only(), py::arg("config"),
+           py::arg("backend") = to_string(GlBackend::kAuto), py::keep_alive<1, 2>(), "From a RenderConfig.")
+      .def_property_readonly("settings", [](const OffscreenRenderer& r) { return r.settings(); },
+                             "The RenderConfig in use (a copy).")
       .def_property_readonly("width", &OffscreenRenderer::width)
       .def_property_readonly("height", &OffscreenRenderer::height)
       .def_property_readonly("backend", [](const OffscreenRenderer& r) { return to_string(r.backend()); },
@@ -603,21 +616,57 @@ ambiguous : bool
 // DetectorConfig (apriltag_tracker.h).
 void bind_detector_config(py::module_& m) {
   py::class_<DetectorConfig>(m, "DetectorConfig",
-                             "libapriltag's detector parameters (AprilTagTracker.settings; read-only here, set them "
-                             "through the constructor's keywords, whose defaults are these fields).")
-      .def_readonly("decimate", &DetectorConfig::decimate,
-                    "quad_decimate, in [1, 64]; the decimated image must be under 32768 px a side")
-      .def_readonly("sigma", &DetectorConfig::sigma, "quad_sigma, px, >= 0: blur before quad detection (0 = none)")
-      .def_readonly("threads", &DetectorConfig::threads, "detector threads, in [1, 64]")
-      .def_readonly("refine_edges", &DetectorConfig::refine_edges, "snap quad edges to strong gradients")
-      .def_readonly("decode_sharpening", &DetectorConfig::decode_sharpening, ">= 0, sharpening of the code bits")
-      .def_readonly("max_hamming", &DetectorConfig::max_hamming, "bits the decoder may correct, in [0, 2]")
-      .def_readonly("refine_corners", &DetectorConfig::refine_corners, "sub-pixel corners from the edges' gradients")
-      .def_readonly("min_decision_margin", &DetectorConfig::min_decision_margin,
-                    ">= 0: detections with a lower decision margin are dropped")
-      .def_readonly("ambiguity_ratio", &DetectorConfig::ambiguity_ratio,
-                    ">= 1: the second flip candidate is plausible within max(ratio * best, best + pixels) px")
-      .def_readonly("ambiguity_pixels", &DetectorConfig::ambiguity_pixels, "px, >= 0 (see ambiguity_ratio)");
+                             "libapriltag's detector parameters (apriltag_tracker.h); defaults as the C++ struct. "
+                             "AprilTagTracker(config=...) takes one; its .settings is a copy.")
+      .def(py::init<>())
+      .def_readwrite("decimate", &DetectorConfig::decimate,
+                     "quad_decimate, in [1, 64]; the decimated image must be under 32768 px a side")
+      .def_readwrite("sigma", &DetectorConfig::sigma, "quad_sigma, px, >= 0: blur before quad detection (0 = none)")
+      .def_readwrite("threads", &DetectorConfig::threads, "detector threads, in [1, 64]")
+      .def_readwrite("refine_edges", &DetectorConfig::refine_edges, "snap quad edges to strong gradients")
+      .def_readwrite("decode_sharpening", &DetectorConfig::decode_sharpening, ">= 0, sharpening of the code bits")
+      .def_readwrite("max_hamming", &DetectorConfig::max_hamming, "bits the decoder may correct, in [0, 2]")
+      .def_readwrite("refine_corners", &DetectorConfig::refine_corners, "sub-pixel corners from the edges' gradients")
+      .def_readwrite("min_decision_margin", &DetectorConfig::min_decision_margin,
+                     ">= 0: detections with a lower decision margin are dropped")
+      .def_readwrite("ambiguity_ratio", &DetectorConfig::ambiguity_ratio,
+                     ">= 1: the second flip candidate is plausible within max(ratio * best, best + pixels) px")
+      .def_readwrite("ambiguity_pixels", &DetectorConfig::ambiguity_pixels, "px, >= 0 (see ambiguity_ratio)");
+}
+
+// RenderConfig (offscreen_renderer.h) and MarkerObserverConfig
+// (marker_observer.h), each bound once with the structs' defaults; the
+// constructors take them as config=..., and their keywords default to them.
+void bind_render_config(py::module_& m) {
+  py::class_<RenderConfig>(m, "RenderConfig",
+                           "Settings of an OffscreenRenderer (offscreen_renderer.h); defaults as the C++ struct.")
+      .def(py::init<>())
+      .def_readwrite("show_sites", &RenderConfig::show_sites,
+                     "draw the model's sites (off: a site at a tag's centre would cover its code)")
+      .def_readwrite("shadows", &RenderConfig::shadows,
+                     "shadow maps of the lights (off: about 20x a plain frame on CPU-only Mesa llvmpipe)")
+      .def_readwrite("reflections", &RenderConfig::reflections, "planar reflections (one extra pass per mirror)")
+      .def_readwrite("samples", &RenderConfig::samples,
+                     "multisamples of the off-screen buffer, in [0, 16]; -1 = the model's offsamples");
+}
+
+void bind_marker_observer_config(py::module_& m) {
+  py::class_<MarkerObserverConfig>(m, "MarkerObserverConfig",
+                                   "Settings of a MarkerObserver (marker_observer.h); defaults as the C++ struct.")
+      .def(py::init<>())
+      .def_readwrite("family", &MarkerObserverConfig::family, "AprilTag family of the markers")
+      .def_property(
+          "backend", [](const MarkerObserverConfig& c) { return to_string(c.backend); },
+          [](MarkerObserverConfig& c, const std::string& v) { c.backend = parse_gl_backend(v); },
+          "GL backend: 'auto' (EGL, then OSMesa; MUJOCO_GL=egl|osmesa chooses), 'egl' or 'osmesa'")
+      .def_readwrite("detector", &MarkerObserverConfig::detector,
+                     "DetectorConfig of the tracker (a reference: c.detector.decimate = 2 changes c)")
+      .def_readwrite("render", &MarkerObserverConfig::render,
+                     "RenderConfig of the renderer (a reference: c.render.samples = 4 changes c)")
+      .def_readwrite("use_previous_pose", &MarkerObserverConfig::use_previous_pose,
+                     "resolve a tag's flip ambiguity towards its pose in the last frame that saw it")
+      .def_readwrite("keep_image", &MarkerObserverConfig::keep_image,
+                     "keep the rendered image in each MarkerFrame (a copy of width*height*3 bytes)");
 }
 
 // AprilTagTracker (apriltag_tracker.h).
@@ -653,6 +702,10 @@ min_decision_margin : float
 ambiguity_ratio, ambiguity_pixels : float
     The second flip candidate is plausible when its reprojection error is at
     most ``max(ratio * best, best + pixels)``.
+config : DetectorConfig
+    The second form, ``AprilTagTracker(family, tag_size=..., K=..., dist=None,
+    config=...)``: every detector setting from one DetectorConfig (whose
+    defaults are the keywords' defaults above).
 
 Raises
 ------
@@ -684,11 +737,18 @@ detector keeps scratch state); ``detect`` releases the GIL.
            py::arg("refine_corners") = kDetector.refine_corners,
            py::arg("min_decision_margin") = kDetector.min_decision_margin,
            py::arg("ambiguity_ratio") = kDetector.ambiguity_ratio, py::arg("ambiguity_pixels") = kDetector.ambiguity_pixels)
+      .def(py::init([](const std::string& family, double tag_size, const Eigen::Matrix3d& K,
+                       const std::optional<Eigen::VectorXd>& dist, const DetectorConfig& config) {
+             return std::make_unique<AprilTagTracker>(family, tag_size, K, dist.value_or(Eigen::VectorXd()), config);
+           }),
+           py::arg("family") = "tag36h11", py::kw_only(), py::arg("tag_size"), py::arg("K"),
+           py::arg("dist") = py::none(), py::arg("config"), "From a DetectorConfig.")
       .def_property_readonly("family", &AprilTagTracker::family)
       .def_property_readonly("tag_size", &AprilTagTracker::tag_size, "default tag size, m")
       .def_property_readonly("K", [](const AprilTagTracker& t) { return Eigen::Matrix3d(t.camera_matrix()); })
       .def_property_readonly("dist", [](const AprilTagTracker& t) { return Eigen::VectorXd(t.distortion()); })
-      .def_property_readonly("settings", &AprilTagTracker::settings)
+      .def_property_readonly("settings", [](const AprilTagTracker& t) { return t.settings(); },
+                             "The DetectorConfig in use (a copy).")
       .def("set_tag_size", &AprilTagTracker::set_tag_size, py::arg("id"), py::arg("tag_size"),
            "Tag size in metres for one id, overriding the default.")
       .def("tag_size_for", &AprilTagTracker::tag_size_for, py::arg("id"))
@@ -835,10 +895,14 @@ use_previous_pose : bool
     Resolve a tag's flip ambiguity towards its pose in the previous frame.
 keep_image : bool
     Keep the rendered image in each frame.
-show_sites, samples, shadows
+show_sites, samples, shadows, reflections
     As for OffscreenRenderer.
 decimate, sigma, threads, refine_edges, decode_sharpening, max_hamming, refine_corners, min_decision_margin, ambiguity_ratio, ambiguity_pixels
     As for AprilTagTracker.
+config : MarkerObserverConfig
+    The second form, ``MarkerObserver(plant, camera, width, height, markers,
+    config=...)``: every setting from one MarkerObserverConfig (its nested
+    ``detector`` and ``render`` included; its defaults are the keywords').
 
 Raises
 ------
@@ -853,7 +917,8 @@ the plant's lock, so the plant is not stepped while it is rendered.
 )doc")
       .def(py::init([](sim::Plant& plant, const py::handle& camera, int width, int height, const py::object& markers,
                        const std::string& family, const std::string& backend, bool use_previous_pose,
-                       bool keep_image, bool show_sites, int samples, bool shadows, double decimate, double sigma, int threads,
+                       bool keep_image, bool show_sites, int samples, bool shadows, bool reflections, double decimate,
+                       double sigma, int threads,
                        bool refine_edges, double decode_sharpening, int max_hamming, bool refine_corners, double min_decision_margin,
                        double ambiguity_ratio, double ambiguity_pixels) {
              MarkerObserverConfig s;
@@ -864,6 +929,7 @@ the plant's lock, so the plant is not stepped while it is rendered.
              s.render.show_sites = show_sites;
              s.render.samples = samples;
              s.render.shadows = shadows;
+             s.render.reflections = reflections;
              s.detector = detector_settings(decimate, sigma, threads, refine_edges, decode_sharpening, max_hamming,
                                             refine_corners, min_decision_margin, ambiguity_ratio, ambiguity_pixels);
              const int cam = camera_arg(plant, camera);
@@ -875,13 +941,25 @@ the plant's lock, so the plant is not stepped while it is rendered.
            py::kw_only(), py::arg("family") = kObserver.family, py::arg("backend") = to_string(kObserver.backend),
            py::arg("use_previous_pose") = kObserver.use_previous_pose, py::arg("keep_image") = kObserver.keep_image,
            py::arg("show_sites") = kRender.show_sites, py::arg("samples") = kRender.samples,
-           py::arg("shadows") = kRender.shadows, py::arg("decimate") = kDetector.decimate, py::arg("sigma") = kDetector.sigma,
+           py::arg("shadows") = kRender.shadows, py::arg("reflections") = kRender.reflections,
+           py::arg("decimate") = kDetector.decimate, py::arg("sigma") = kDetector.sigma,
            py::arg("threads") = kDetector.threads, py::arg("refine_edges") = kDetector.refine_edges,
            py::arg("decode_sharpening") = kDetector.decode_sharpening, py::arg("max_hamming") = kDetector.max_hamming,
            py::arg("refine_corners") = kDetector.refine_corners,
            py::arg("min_decision_margin") = kDetector.min_decision_margin,
            py::arg("ambiguity_ratio") = kDetector.ambiguity_ratio, py::arg("ambiguity_pixels") = kDetector.ambiguity_pixels,
            py::keep_alive<1, 2>())
+      .def(py::init([](sim::Plant& plant, const py::handle& camera, int width, int height, const py::object& markers,
+                       const MarkerObserverConfig& config) {
+             const int cam = camera_arg(plant, camera);
+             std::vector<MarkerSpec> specs = markers_arg(plant, markers);
+             ObjectLock lock(plant);
+             return std::make_unique<MarkerObserver>(plant, cam, width, height, std::move(specs), config);
+           }),
+           py::arg("plant"), py::arg("camera"), py::arg("width"), py::arg("height"), py::arg("markers") = py::none(),
+           py::kw_only(), py::arg("config"), py::keep_alive<1, 2>(), "From a MarkerObserverConfig.")
+      .def_property_readonly("settings", [](const MarkerObserver& o) { return o.settings(); },
+                             "The MarkerObserverConfig in use (a copy).")
       .def(
           "observe",
           [](MarkerObserver& o) {
@@ -915,11 +993,13 @@ void bind_vision(py::module_& m) {
   bind_pose(m);
   bind_tag_families(m);
   bind_tag_textures(m);
+  bind_render_config(m);
   bind_offscreen_renderer(m);
   bind_pose_candidate(m);
   bind_tag_detection(m);
   bind_detector_config(m);
   bind_apriltag_tracker(m);
+  bind_marker_observer_config(m);
   bind_marker_spec(m);
   bind_marker_frame(m);
   bind_marker_observer(m);

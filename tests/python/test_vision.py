@@ -410,3 +410,38 @@ def test_rendering_and_observing_while_other_threads_step_the_plant():
     plant.set_joint_positions(state)
     assert np.array_equal(renderer.render(0), vision.OffscreenRenderer(plant, 64, 48).render(0))
 
+
+
+def test_constructors_take_their_config_structs_whose_defaults_are_the_keywords(manipulator):
+    # Each settings struct is bound once; its defaults are the keywords' defaults.
+    render, detector, observer = vision.RenderConfig(), vision.DetectorConfig(), vision.MarkerObserverConfig()
+    assert (render.show_sites, render.shadows, render.reflections, render.samples) == (False, False, False, 0)
+    assert detector.decimate == 1.0 and detector.max_hamming == 2 and detector.refine_corners
+    assert observer.family == "tag36h11" and observer.backend == "auto" and observer.use_previous_pose
+    # Nested configs are references: editing them edits the parent.
+    observer.detector.decimate = 2.0
+    observer.render.samples = 2
+    observer.keep_image = True
+    assert observer.detector.decimate == 2.0 and observer.render.samples == 2
+    obs = vision.MarkerObserver(manipulator, 0, W // 2, H // 2, config=observer)
+    assert obs.settings.detector.decimate == 2.0 and obs.settings.render.samples == 2 and obs.settings.keep_image
+    assert obs.tracker.settings.decimate == 2.0 and obs.renderer.settings.samples == 2
+    assert obs.observe().image.shape == (H // 2, W // 2, 3)
+    # .settings is a copy: editing it cannot change a live object.
+    copy = obs.tracker.settings
+    copy.decimate = 8.0
+    assert obs.tracker.settings.decimate == 2.0
+    K = np.array([[500.0, 0, 320], [0, 500, 240], [0, 0, 1]])
+    detector.max_hamming = 1
+    assert vision.AprilTagTracker(tag_size=0.1, K=K, config=detector).settings.max_hamming == 1
+    render.samples = 1
+    assert vision.OffscreenRenderer(manipulator, 32, 24, config=render).settings.samples == 1
+    # A bad setting in a struct is refused by name, as through the keywords.
+    detector.decimate = 0.5
+    with pytest.raises(ValueError, match="decimate"):
+        vision.AprilTagTracker(tag_size=0.1, K=K, config=detector)
+    render.samples = 99
+    with pytest.raises(ValueError, match="samples"):
+        vision.OffscreenRenderer(manipulator, 32, 24, config=render)
+    with pytest.raises(ValueError, match="backend"):
+        observer.backend = "vulkan"

@@ -92,6 +92,8 @@ class MarkerObserver {
   const sim::Plant& plant() const { return plant_; }
   const std::vector<MarkerSpec>& markers() const { return markers_; }
   int camera() const { return camera_; }
+  // The settings it was built with.
+  const MarkerObserverConfig& settings() const { return settings_; }
   OffscreenRenderer& renderer() { return *renderer_; }
   AprilTagTracker& tracker() { return *tracker_; }
   // Forget the previous poses used against the flip ambiguity.

@@ -62,6 +62,8 @@ class OffscreenRenderer {
   const sim::Plant& plant() const { return plant_; }
   int width() const { return width_; }
   int height() const { return height_; }
+  // The render settings it was built with.
+  const RenderConfig& settings() const { return settings_; }
   // The backend in use (kEgl or kOsMesa) and a description with the GL
   // vendor, renderer and version.
   GlBackend backend() const;

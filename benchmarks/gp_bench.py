@@ -22,7 +22,9 @@ One run measures, on the same machine:
 - the user's loop (issue 13): a sliding window of N = 1000 points over a
   smooth trajectory (each update adds a point and drops the oldest), 20,000
   updates each timed, median / p99 / p99.9 / max, both modes, the default
-  refactor_every, and the drift against a fresh exact GP on the final window
+  refactor_every; then 3,000 updates paced as a 2 ms control loop, the blocking
+  rebuild against the background one (refactor_lag = 256), and the drift
+  against a fresh exact GP on the final window
   (``--only sliding_window`` runs this section alone and replaces it in the
   existing JSON).
 
@@ -255,28 +257,45 @@ def percentiles(t):
             "max_over_median": float(t.max() / p50), "n": int(t.size)}
 
 
+# The paced rows of the sliding-window section: a control loop of
+# PACED_PERIOD_S, PACED_UPDATES updates, the blocking rebuild (lag 0) against
+# the background one with PACED_LAG updates (0.5 s here, above the ~0.3 s a
+# rebuild at N = 1000 takes on this machine, so the update that takes the
+# result does not wait; 2 x lag stays below refactor_every).
+PACED_PERIOD_S = 0.002
+PACED_UPDATES = 3000
+PACED_LAG = 256
+
+
 def sliding_window(n, updates, rng):
     """The user's loop (issue 13): a window of the last n points of a smooth
     trajectory, each update() adding a point and dropping the oldest (the
     default drop policy), every update timed (C++ clock, GIL released), with
-    the default refactor_every; then the drift of mean and variance against a
-    fresh exact GP on the final window. The first n points fill the model
-    untimed."""
+    the default refactor_every; then paced as a control loop (PACED_*), the
+    blocking rebuild against the background one; then the drift of mean and
+    variance against a fresh exact GP on the final window. The first n
+    points fill the model untimed."""
     defaults = gp.IncrementalGPConfig()
     out = {"N": n, "updates": updates, "refactor_every": defaults.refactor_every, "drop": "oldest",
+           "paced": {"period_s": PACED_PERIOD_S, "updates": PACED_UPDATES, "refactor_lag": PACED_LAG},
            "scenarios": SLIDING_SCENARIOS, "results": {}}
     for name, sc in SLIDING_SCENARIOS.items():
         k = gp.SEKernel(np.full(sc["D"], sc["lengthscale"]), SIGNAL_VAR, sc["noise_var"])
         X, Y = trajectory(n + updates, sc["D"], sc["M"], rng)
         queries = window_queries(X, n, rng)
-        for mode in ("inverse", "cholesky"):
-            g = gp.IncrementalGP(k, max_points=n, n_outputs=sc["M"], mode=mode, drop="oldest")
+        rows = [(m, 0, 0.0, updates) for m in ("inverse", "cholesky")]
+        rows += [(m, lag, PACED_PERIOD_S, min(updates, PACED_UPDATES)) for m in ("inverse", "cholesky")
+                 for lag in (0, PACED_LAG)]
+        for mode, lag, period, count in rows:
+            g = gp.IncrementalGP(k, max_points=n, n_outputs=sc["M"], mode=mode, drop="oldest", refactor_lag=lag)
             _bench.time_update(g, X[:n], Y[:n])
             before = (g.n_refactors, g.n_check_refactors, g.n_schur_clamps)
-            t = _bench.time_update(g, X[n:], Y[n:])
+            t = _bench.time_update(g, X[n:n + count], Y[n:n + count], period)
             em, ev = rel_errors(k, g, queries)
             slowest = np.argsort(t)[::-1][:5]
-            out["results"][f"{name}/{mode}"] = {
+            key = f"{name}/{mode}" + (f"/paced/lag{lag}" if period else "")
+            out["results"][key] = {
+                "refactor_lag": lag, "period_s": period, "updates": count,
                 "update": percentiles(t),
                 "slowest": [{"update": int(i), "ms": float(1e3 * t[i])} for i in slowest],
                 "refactors": g.n_refactors - before[0], "check_refactors": g.n_check_refactors - before[1],
@@ -286,11 +305,12 @@ def sliding_window(n, updates, rng):
 
 
 def print_sliding(sw):
-    print(f"\nSliding window, N = {sw['N']}, {sw['updates']} updates (add one, drop the oldest), "
-          f"refactor_every = {sw['refactor_every']}: ms per update; drift vs a fresh exact GP on the final window")
+    print(f"\nSliding window, N = {sw['N']} (add one, drop the oldest), refactor_every = {sw['refactor_every']}; "
+          f"paced rows: a {1e3 * sw['paced']['period_s']:g} ms control loop: ms per update; drift vs a fresh exact "
+          f"GP on the final window")
     for name, r in sw["results"].items():
         u, f = r["update"], r["final_window"]
-        print(f"  {name:>20}: median {u['median_ms']:.3f} p99 {u['p99_ms']:.3f} p99.9 {u['p999_ms']:.3f} "
+        print(f"  {name:>32} ({r['updates']:>5} updates): median {u['median_ms']:.3f} p99 {u['p99_ms']:.3f} p99.9 {u['p999_ms']:.3f} "
               f"max {u['max_ms']:.1f} (max/median {u['max_over_median']:.0f}); refactors {r['refactors']} "
               f"(check {r['check_refactors']}); mean {f['mean_rel_err']:.1e} var {f['var_rel_err']:.1e}")
 

@@ -5,6 +5,8 @@
 // call, with the GIL released; the models come from myoctl._core (imported
 // first, so their types are known here).
 #include <algorithm>
+#include <chrono>
+#include <thread>
 
 #include "bindings.h"
 #include "myoctl/core/errors.h"
@@ -71,10 +73,23 @@ void bind_gp_timing(py::module_& m) {
 
   m.def(
       "time_update",
-      [](OnlineRegressor& model, const MatrixRef& X, const MatrixRef& Y) {
-        return time_rows(X, Y, [&model](const Vector& x, const Vector& y) { model.update(x, y); }, [] {});
+      [](OnlineRegressor& model, const MatrixRef& X, const MatrixRef& Y, double period_s) {
+        check_non_negative("period_s", period_s);
+        if (period_s == 0.0) {
+          return time_rows(X, Y, [&model](const Vector& x, const Vector& y) { model.update(x, y); }, [] {});
+        }
+        // A control loop: update i starts at start + i * period (it sleeps
+        // until then), as a robot's learner would be called.
+        const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(period_s));
+        const auto start = std::chrono::steady_clock::now();
+        Index i = 0;
+        return time_rows(X, Y, [&model](const Vector& x, const Vector& y) { model.update(x, y); },
+                         [&] { std::this_thread::sleep_until(start + (++i) * period); });
       },
-      "model"_a, "X"_a, "Y"_a, "Seconds of each update() (for a full IncrementalGP: a replace).");
+      "model"_a, "X"_a, "Y"_a, "period_s"_a = 0.0,
+      "Seconds of each update() (for a full IncrementalGP: a replace); period_s > 0 paces the calls as a control "
+      "loop of that period (s).");
 
   m.def(
       "time_predict",

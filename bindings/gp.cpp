@@ -220,6 +220,10 @@ void def_incremental_gp_reads(Class& cls) {
       .def_property_readonly("n_refactors", read_method<T>(&IncrementalGP::n_refactors))
       .def_property_readonly("n_check_refactors", read_method<T>(&IncrementalGP::n_check_refactors))
       .def_property_readonly("n_schur_clamps", read_method<T>(&IncrementalGP::n_schur_clamps))
+      .def_property_readonly("refactor_pending", read_method<T>(&IncrementalGP::refactor_pending),
+                             "a background rebuild (refactor_lag > 0) is in flight")
+      .def_property_readonly("refactor_lag",
+                             getter<T>([](const IncrementalGP& g) { return g.settings().refactor_lag; }))
       .def_property_readonly("last_check_residual", read_method<T>(&IncrementalGP::last_check_residual))
       .def("save", read_method<T>(&IncrementalGP::save), "path"_a);
 }
@@ -435,6 +439,13 @@ mode : {"inverse", "cholesky"}
 refactor_every : int
     Rebuild from scratch after this many updates (0: only when the cheap
     consistency check after each update fails).
+refactor_lag : int
+    0 (default): a rebuild runs inside the update that asks for it (O(N³)
+    there). > 0: it runs in a worker thread and is swapped in after
+    ``refactor_lag`` updates plus the replay of the updates made since (two
+    per update), so no update costs more than about three ordinary ones;
+    results do not depend on the worker's timing. ``refactor_pending`` tells
+    whether one is in flight.
 check_tolerance : float
     Threshold of that check, > 0.
 variance_floor : float
@@ -447,9 +458,10 @@ predict_batch) and other reads run in parallel without the GIL, each with
 its own workspace; updates (update, add, replace, remove, fit, refactor)
 wait for them and run alone.)");
   gp.def(py::init([](const Kernel& kernel, Index max_points, Index n_outputs, const std::string& drop,
-                       const std::string& mode, Index refactor_every, double check_tolerance, double variance_floor,
-                       Index n_inputs) {
+                       const std::string& mode, Index refactor_every, Index refactor_lag, double check_tolerance,
+                       double variance_floor, Index n_inputs) {
              IncrementalGPConfig s;
+             s.refactor_lag = refactor_lag;
              s.max_points = max_points;
              s.n_outputs = n_outputs;
              s.drop = parse_drop_policy("drop", drop);
@@ -463,6 +475,7 @@ wait for them and run alone.)");
            "kernel"_a, "max_points"_a, "n_outputs"_a = IncrementalGPConfig{}.n_outputs,
            "drop"_a = to_string(IncrementalGPConfig{}.drop), "mode"_a = to_string(IncrementalGPConfig{}.mode),
            "refactor_every"_a = IncrementalGPConfig{}.refactor_every,
+           "refactor_lag"_a = IncrementalGPConfig{}.refactor_lag,
            "check_tolerance"_a = IncrementalGPConfig{}.check_tolerance,
            "variance_floor"_a = IncrementalGPConfig{}.variance_floor, "n_inputs"_a = IncrementalGPConfig{}.n_inputs)
       .def(py::init<const Kernel&, const IncrementalGPConfig&>(), "kernel"_a, "config"_a,
@@ -507,7 +520,7 @@ min_closeness : float
 n_pred : int
     1 <= n_pred <= max_models.
 n_outputs : int
-drop, mode, refactor_every, check_tolerance, variance_floor, n_inputs
+drop, mode, refactor_every, refactor_lag, check_tolerance, variance_floor, n_inputs
     As for IncrementalGP, passed to every local model.
 
 Threading: safe from any number of Python threads. Predictions (predict,
@@ -515,8 +528,10 @@ predict_batch) and other reads run in parallel without the GIL, each with
 its own workspace; updates (update) wait for them and run alone.)");
   set.def(py::init([](const Kernel& kernel, Index max_models, Index max_points_per_model, double min_closeness,
                        Index n_pred, Index n_outputs, const std::string& drop, const std::string& mode,
-                       Index refactor_every, double check_tolerance, double variance_floor, Index n_inputs) {
+                       Index refactor_every, Index refactor_lag, double check_tolerance, double variance_floor,
+                       Index n_inputs) {
              LocalGPSetConfig s;
+             s.model.refactor_lag = refactor_lag;
              s.max_models = max_models;
              s.model.max_points = max_points_per_model;
              s.min_closeness = min_closeness;
@@ -536,6 +551,7 @@ its own workspace; updates (update) wait for them and run alone.)");
            "n_outputs"_a = LocalGPSetConfig{}.model.n_outputs, "drop"_a = to_string(LocalGPSetConfig{}.model.drop),
            "mode"_a = to_string(LocalGPSetConfig{}.model.mode),
            "refactor_every"_a = LocalGPSetConfig{}.model.refactor_every,
+           "refactor_lag"_a = LocalGPSetConfig{}.model.refactor_lag,
            "check_tolerance"_a = LocalGPSetConfig{}.model.check_tolerance,
            "variance_floor"_a = LocalGPSetConfig{}.model.variance_floor, "n_inputs"_a = LocalGPSetConfig{}.model.n_inputs)
       .def(py::init<const Kernel&, const LocalGPSetConfig&>(), "kernel"_a, "config"_a, "From a LocalGPSetConfig.")
@@ -722,6 +738,9 @@ void bind_configs(py::module_& m) {
           "which point update() replaces once full: 'oldest' or 'least_change'")
       .def_readwrite("refactor_every", &IncrementalGPConfig::refactor_every,
                      "rebuild from scratch after this many updates (count), >= 0; 0: only when the drift check fails")
+      .def_readwrite("refactor_lag", &IncrementalGPConfig::refactor_lag,
+                     "updates (count), in [0, 100000]: 0 rebuilds inside the update that asks; > 0 rebuilds in a "
+                     "worker thread, swapped in after this many updates plus the replay of those since")
       .def_readwrite("check_tolerance", &IncrementalGPConfig::check_tolerance,
                      "threshold of the drift check (relative, dimensionless), > 0")
       .def_readwrite("variance_floor", &IncrementalGPConfig::variance_floor,

@@ -499,3 +499,41 @@ def test_local_gp_set_config_nests_the_local_models_config_with_the_struct_defau
     assert np.array_equal(a.predict_batch(X)[0], b.predict_batch(X)[0])
     g = gp.IncrementalGP(k, gp.IncrementalGPConfig())
     assert (g.max_points, g.mode, g.drop) == (500, "inverse", "oldest")
+
+
+@pytest.mark.parametrize("mode", ["inverse", "cholesky"])
+def test_a_background_rebuild_swaps_in_what_a_blocking_one_holds(mode, tmp_path):
+    # refactor_lag > 0: the rebuild runs in a worker thread; once swapped in,
+    # the model predicts exactly as one that rebuilt inside the update.
+    rng = np.random.default_rng(4)
+    k = gp.SEKernel(np.full(3, 0.8), 1.0, 1e-3)
+    opts = dict(max_points=40, n_outputs=2, mode=mode, refactor_every=15, check_tolerance=1e300)
+    bg, blocking = gp.IncrementalGP(k, refactor_lag=5, **opts), gp.IncrementalGP(k, **opts)
+    assert (bg.refactor_lag, blocking.refactor_lag) == (5, 0)
+    Xq = rng.uniform(-1, 1, (10, 3))
+    swaps, was_pending = 0, False
+    for t in range(200):
+        x = rng.uniform(-1, 1, 3)
+        y = np.array([np.sin(2 * x[0]), x[1] * x[2]])
+        bg.update(x, y)
+        blocking.update(x, y)
+        if bg.refactor_pending:
+            was_pending = True
+        elif was_pending:
+            was_pending, swaps = False, swaps + 1
+            assert bg.n_refactors == blocking.n_refactors
+            for a, b in zip(bg.predict_batch(Xq), blocking.predict_batch(Xq)):
+                np.testing.assert_array_equal(a, b)
+    assert swaps >= 10
+    # The lag is kept by archives, the config and the registry.
+    bg.save(str(tmp_path / "bg.myoctl"))
+    assert gp.IncrementalGP.load(str(tmp_path / "bg.myoctl")).refactor_lag == 5
+    c = gp.LocalGPSetConfig()
+    c.model.refactor_lag = 3
+    s = gp.LocalGPSet(k, c)
+    s.save(str(tmp_path / "set.myoctl"))
+    assert myoctl.load_regressor(str(tmp_path / "set.myoctl")) is not None
+    assert gp.IncrementalGPConfig().refactor_lag == 0
+    assert myoctl.make_regressor("incremental_gp", 3, 2, refactor_lag=4).refactor_lag == 4
+    with pytest.raises(ValueError, match="refactor_lag"):
+        gp.IncrementalGP(k, max_points=10, refactor_lag=-1)

@@ -9,15 +9,18 @@
 
 #include "myoctl/core/archive.h"
 #include "myoctl/core/errors.h"
+#include "incremental_gp_background.h"
 #include "incremental_gp_strategy.h"
 #include "registry_options.h"
 
 namespace myoctl::gp {
 namespace {
 
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: refactor_lag
 // A check failing within this many updates of a rebuild widens the check.
 constexpr Index kStormUpdates = 16;
+// Bound of refactor_lag: its log holds lag + 2 points.
+constexpr Index kMaxRefactorLag = 100000;
 
 // Rows p+1..n-1 of every column move up to p..n-2.
 void shift_rows_up(Matrix& a, Index p, Index n) {
@@ -47,6 +50,7 @@ const IncrementalGPConfig& validated(const IncrementalGPConfig& s, const Kernel&
   }
   check_positive("kernel.noise_var", kernel.noise_var());
   check_at_least("refactor_every", s.refactor_every, 0);
+  check_in_range("refactor_lag", s.refactor_lag, 0, kMaxRefactorLag);
   check_positive("check_tolerance", s.check_tolerance);
   check_non_negative("variance_floor", s.variance_floor);
   return s;
@@ -93,6 +97,7 @@ IncrementalGP::IncrementalGP(const Kernel& kernel, const IncrementalGPConfig& se
   mbuf_.resize(M_);
   ebuf_.resize(M_);
   ws_ = make_workspace();
+  if (settings_.refactor_lag > 0) job_ = std::make_unique<RefactorJob>(*kernel_, settings_, D_);
 }
 
 IncrementalGP::Workspace IncrementalGP::make_workspace() const { return Workspace{Vector(C_), Vector(C_)}; }
@@ -155,6 +160,7 @@ void IncrementalGP::add(const VectorRef& x, const VectorRef& y) {
   pos_of_slot_[static_cast<std::size_t>(n_)] = n_;
   stamp_[static_cast<std::size_t>(n_)] = clock_++;
   last_written_ = n_;
+  if (refactor_pending()) log_for_background(RefactorJob::kAdd, n_, x, y);
   ++n_;
   after_update();
 }
@@ -164,9 +170,11 @@ void IncrementalGP::add(const VectorRef& x, const VectorRef& y) {
 void IncrementalGP::replace(Index i, const VectorRef& x, const VectorRef& y) {
   check_slot(i);
   check_sample(x, y);
+  const Index position = pos_of_slot_[static_cast<std::size_t>(i)];  // before: Cholesky moves it to the end
   strategy_->replace(*this, i, x, y);
   stamp_[static_cast<std::size_t>(i)] = clock_++;
   last_written_ = pos_of_slot_[static_cast<std::size_t>(i)];
+  if (refactor_pending()) log_for_background(RefactorJob::kReplace, position, x, y);
   after_update();
 }
 
@@ -189,6 +197,7 @@ void IncrementalGP::remove(Index i) {
   remove_from_maps(i, p);
   n_ = n - 1;
   last_written_ = -1;
+  if (refactor_pending()) log_for_background(RefactorJob::kRemove, p, xbuf_, mbuf_);
   after_update();
 }
 
@@ -207,8 +216,13 @@ void IncrementalGP::remove_from_maps(Index slot, Index p) {
 
 void IncrementalGP::after_update() {
   ++updates_since_refactor_;
+  if (!drift_control_) return;
+  if (refactor_pending()) {
+    advance_background_refactor();  // the live checks wait for the fresh model
+    return;
+  }
   if (settings_.refactor_every > 0 && updates_since_refactor_ >= settings_.refactor_every) {
-    refactor();
+    request_refactor();
     return;
   }
   if (n_ == 0) return;
@@ -227,7 +241,15 @@ void IncrementalGP::after_update() {
     // every update into an O(N³) rebuild. refactor_every still bounds drift.
     if (updates_since_refactor_ < kStormUpdates && n_refactors_ > 0) check_scale_ *= 10.0;
     ++n_check_refactors_;
-    refactor();
+    request_refactor();
+  }
+}
+
+void IncrementalGP::request_refactor() {
+  if (job_ != nullptr && n_ > 0) {
+    start_background_refactor();
+  } else {
+    commit(factorize(X_.topRows(n_), Y_.topRows(n_)));
   }
 }
 
@@ -272,7 +294,10 @@ void IncrementalGP::commit(Factors&& f) {
   set_check_baseline();
 }
 
-void IncrementalGP::refactor() { commit(factorize(X_.topRows(n_), Y_.topRows(n_))); }
+void IncrementalGP::refactor() {
+  cancel_background_refactor();
+  commit(factorize(X_.topRows(n_), Y_.topRows(n_)));
+}
 
 void IncrementalGP::fit(const MatrixRef& X, const MatrixRef& Y) {
   check_at_least("X rows", X.rows(), 1);
@@ -283,6 +308,7 @@ void IncrementalGP::fit(const MatrixRef& X, const MatrixRef& Y) {
   check_shape("Y", Y, X.rows(), M_);
   check_finite("X", X);
   check_finite("Y", Y);
+  cancel_background_refactor();
   Factors f = factorize(X, Y);
   const Index n = X.rows();
   X_.topRows(n) = X;
@@ -361,6 +387,7 @@ void IncrementalGP::save_to(ArchiveWriter& w, const std::string& prefix) const {
   w.put(prefix + "mode", to_string(settings_.mode));
   w.put(prefix + "drop", to_string(settings_.drop));
   w.put(prefix + "refactor_every", static_cast<std::int64_t>(settings_.refactor_every));
+  w.put(prefix + "refactor_lag", static_cast<std::int64_t>(settings_.refactor_lag));
   w.put(prefix + "check_tolerance", settings_.check_tolerance);
   w.put(prefix + "variance_floor", settings_.variance_floor);
   w.put(prefix + "n", static_cast<std::int64_t>(n));
@@ -407,6 +434,7 @@ std::unique_ptr<IncrementalGP> IncrementalGP::load_from(const ArchiveReader& r, 
   s.mode = r.get_parsed(key("mode"), [](const std::string& v) { return parse_update_mode("mode", v); });
   s.drop = r.get_parsed(key("drop"), [](const std::string& v) { return parse_drop_policy("drop", v); });
   s.refactor_every = r.get_int(key("refactor_every"), 0, kMaxArchivedCount);
+  s.refactor_lag = r.get_int(key("refactor_lag"), 0, kMaxRefactorLag);
   s.check_tolerance = r.get_double(key("check_tolerance"), 0.0, kMaxFinite);
   s.variance_floor = r.get_double(key("variance_floor"), 0.0, kMaxFinite);
   // The capacity is not bounded by the file: bound what it allocates (the
@@ -466,12 +494,13 @@ namespace {
       "incremental_gp", "IncrementalGP",
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
         const RegressorOptionReader r("incremental_gp", o,
-                                      {"lengthscale", "signal_var", "noise_var", "max_points", "refactor_every",
+                                      {"lengthscale", "signal_var", "noise_var", "max_points", "refactor_every", "refactor_lag",
                                        "mode", "drop", "variance_floor"});
         IncrementalGPConfig s;
         s.max_points = r.integer("max_points", s.max_points, 1);
         s.n_outputs = n_outputs;
         s.refactor_every = r.integer("refactor_every", s.refactor_every, 0);
+        s.refactor_lag = r.integer("refactor_lag", s.refactor_lag, 0);
         s.mode = r.choice("mode", parse_update_mode, s.mode);
         s.drop = r.choice("drop", parse_drop_policy, s.drop);
         s.variance_floor = r.real("variance_floor", s.variance_floor);

@@ -10,7 +10,7 @@
 namespace myoctl::gp {
 namespace {
 
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: refactor_lag
 
 IncrementalGPConfig local_settings(const LocalGPSetConfig& s, Index n_inputs) {
   IncrementalGPConfig g = s.model;
@@ -173,6 +173,7 @@ void LocalGPSet::save(const std::string& path) const {
   w.put("mode", to_string(s.model.mode));
   w.put("drop", to_string(s.model.drop));
   w.put("refactor_every", static_cast<std::int64_t>(s.model.refactor_every));
+  w.put("refactor_lag", static_cast<std::int64_t>(s.model.refactor_lag));
   w.put("check_tolerance", s.model.check_tolerance);
   w.put("variance_floor", s.model.variance_floor);
   w.put("n_models", static_cast<std::int64_t>(n_models_));
@@ -195,6 +196,7 @@ std::unique_ptr<LocalGPSet> LocalGPSet::load(const std::string& path) {
   s.model.mode = r.get_parsed("mode", [](const std::string& v) { return parse_update_mode("mode", v); });
   s.model.drop = r.get_parsed("drop", [](const std::string& v) { return parse_drop_policy("drop", v); });
   s.model.refactor_every = r.get_int("refactor_every", 0, kMaxArchivedCount);
+  s.model.refactor_lag = r.get_int("refactor_lag", 0, kMaxArchivedCount);
   s.model.check_tolerance = r.get_double("check_tolerance", 0.0, kMaxFinite);
   s.model.variance_floor = r.get_double("variance_floor", 0.0, kMaxFinite);
   // The constructor makes all max_models local models at their capacity
@@ -227,7 +229,7 @@ namespace {
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
         const RegressorOptionReader r("local_gp_set", o,
                                       {"lengthscale", "signal_var", "noise_var", "max_models",
-                                       "max_points_per_model", "min_closeness", "n_pred", "refactor_every", "mode",
+                                       "max_points_per_model", "min_closeness", "n_pred", "refactor_every", "refactor_lag", "mode",
                                        "drop", "variance_floor"});
         LocalGPSetConfig s;
         s.max_models = r.integer("max_models", s.max_models, 1);
@@ -236,6 +238,7 @@ namespace {
         s.n_pred = r.integer("n_pred", s.n_pred, 1);
         s.model.n_outputs = n_outputs;
         s.model.refactor_every = r.integer("refactor_every", s.model.refactor_every, 0);
+        s.model.refactor_lag = r.integer("refactor_lag", s.model.refactor_lag, 0);
         s.model.mode = r.choice("mode", parse_update_mode, s.model.mode);
         s.model.drop = r.choice("drop", parse_drop_policy, s.model.drop);
         s.model.variance_floor = r.real("variance_floor", s.model.variance_floor);

@@ -3,6 +3,7 @@ set(MYOCTL_GP_SOURCES
   src/gp/gaussian_process.cpp
   src/gp/hyperparameters.cpp
   src/gp/incremental_gp.cpp
+  src/gp/incremental_gp_background.cpp
   src/gp/incremental_gp_cholesky.cpp
   src/gp/incremental_gp_inverse.cpp
   src/gp/kernel.cpp

@@ -376,14 +376,14 @@ TEST(IncrementalGP, SaveLoadRoundTripGivesIdenticalPredictionsAndIdenticalFuture
 
 TEST(IncrementalGP, AnotherVersionOrATruncatedFileIsAClearError) {
   const std::string path = test::temp_file("incremental_version.bin");
-  ArchiveWriter w("IncrementalGP", 2);
+  ArchiveWriter w("IncrementalGP", 3);  // a version after this build's (2)
   w.put("n", std::int64_t{0});
   w.save(path);
   try {
     IncrementalGP::load(path);
     FAIL();
   } catch (const FormatError& e) {
-    EXPECT_NE(std::string(e.what()).find("version 2 is not supported"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("version 3 is not supported"), std::string::npos) << e.what();
   }
   IncrementalGP g(kernel5(), settings(UpdateMode::kCholesky, DropPolicy::kOldest, 20));
   Stream s(18);

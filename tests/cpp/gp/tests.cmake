@@ -3,6 +3,7 @@ list(APPEND MYOCTL_CPP_TESTS
   cpp/gp/test_gaussian_process.cpp
   cpp/gp/test_hyperparameters.cpp
   cpp/gp/test_incremental_gp.cpp
+  cpp/gp/test_incremental_gp_background.cpp
   cpp/gp/test_incremental_gp_golden.cpp
   cpp/gp/test_lbfgs.cpp
   cpp/gp/test_linear_kernel.cpp

@@ -64,6 +64,20 @@
 // update into an O(N³) one. A Schur complement s below σ_n²/2 (exactly,
 // s >= σ_n²) also triggers a refactor before the update is applied.
 //
+// Bounded rebuild (refactor_lag > 0): a rebuild is O(N³) (about 10 ms at
+// N = 400 and 1 s at N = 3000 here), far beyond one control period. With a
+// lag the update that asks for it only copies the points (O(N (D + M))) and
+// starts a worker thread that builds a fresh model of them; the live model
+// keeps updating on its drifted representation (and skips its checks) and
+// logs each add/replace/remove by position. `refactor_lag` updates after the
+// start the fresh model is taken, the logged operations are replayed on it
+// two per update (each an ordinary O(N²) update), and when the log is empty
+// its factorisation replaces the live one (a swap). The swapped-in
+// factorisation is bit for bit the one a blocking rebuild at the start
+// followed by the same updates would hold. refactor(), fit() and the
+// destructor wait for a running worker and discard its result. The worker
+// reads only its own copies, so the threading contract below is unchanged.
+//
 // Predictive variance is the latent variance, clamped at variance_floor >= 0.
 //
 // Storage for max_points points is allocated at construction; add, replace,
@@ -126,6 +140,15 @@ struct IncrementalGPConfig {
   Index refactor_every = 1000;
   // Threshold of the cheap consistency check, > 0 (see above).
   double check_tolerance = 1e-6;
+  // Background rebuild (see "Bounded rebuild" above), in updates, >= 0. 0:
+  // every rebuild runs inside the update that asks for it (O(N³) there). > 0:
+  // that update hands a copy of the points to a worker thread and returns;
+  // `refactor_lag` updates later the rebuilt model is taken (waiting for the
+  // worker only if it has not finished), the updates made since are replayed
+  // on it two per update, and it replaces the drifted representation. Every
+  // update then costs at most about three ordinary ones, and the results are
+  // the same whatever the worker's timing.
+  Index refactor_lag = 0;
   // Lower bound on the predictive variance, >= 0 (squared output units).
   double variance_floor = 1e-12;
 };
@@ -142,6 +165,10 @@ class IncrementalGP final : public OnlineRegressor {
   // The kernel is copied. Its noise_var must be > 0 (the updates divide by
   // Schur complements bounded below by it).
   IncrementalGP(const Kernel& kernel, const IncrementalGPConfig& settings);
+  // Waits for a background rebuild still running (refactor_lag > 0).
+  ~IncrementalGP() override;
+  IncrementalGP(const IncrementalGP&) = delete;
+  IncrementalGP& operator=(const IncrementalGP&) = delete;
 
   // ---- OnlineRegressor ----------------------------------------------------
   Index n_inputs() const override { return D_; }
@@ -168,7 +195,8 @@ class IncrementalGP final : public OnlineRegressor {
   // and Y (N×M), in slot order, oldest first. O(N³). On failure the model is
   // unchanged.
   void fit(const MatrixRef& X, const MatrixRef& Y);
-  // Rebuilds the representation from the stored points. O(N³); allocates.
+  // Rebuilds the representation from the stored points, now (a background
+  // rebuild in flight is discarded). O(N³); allocates.
   void refactor();
   // The slot the drop policy would replace now (size() >= 1). O(N) or O(N M).
   Index drop_index() const;
@@ -203,6 +231,9 @@ class IncrementalGP final : public OnlineRegressor {
   // refactor (rounding at the limit of double precision) and was set to σ_n²,
   // its exact lower bound.
   Index n_schur_clamps() const { return n_schur_clamps_; }
+  // A background rebuild is in flight (refactor_lag > 0): started, not yet
+  // swapped in.
+  bool refactor_pending() const;
 
   // Saves/loads under key prefix `prefix` of an open archive (LocalGPSet
   // stores its local models this way).
@@ -226,10 +257,20 @@ class IncrementalGP final : public OnlineRegressor {
   // Counts the update, then refactors if refactor_every says so or the check
   // of the next stored point fails.
   void after_update();
+  // A rebuild the drift control asks for: in the background with a lag, else now.
+  void request_refactor();
   double check_row(Index p);
   void set_check_baseline();
   void remove_position_rows(Index p);  // X_, Y_, α_, qdiag_ rows p+1.. move up
   void remove_from_maps(Index slot, Index p);
+  // Background rebuild (refactor_lag > 0; incremental_gp_background.cpp).
+  struct RefactorJob;
+  void start_background_refactor();
+  void advance_background_refactor();
+  void cancel_background_refactor();
+  void log_for_background(int kind, Index position, const VectorRef& x, const VectorRef& y);
+  void adopt_factorisation(IncrementalGP& fresh);
+  Index slot_at(Index position) const { return slot_of_pos_[static_cast<std::size_t>(position)]; }
 
   std::unique_ptr<Kernel> kernel_;
   IncrementalGPConfig settings_;
@@ -259,6 +300,9 @@ class IncrementalGP final : public OnlineRegressor {
   double check_threshold_;
   double check_scale_ = 1.0;
   double last_check_ = 0.0;
+
+  std::unique_ptr<RefactorJob> job_;  // refactor_lag > 0 only
+  bool drift_control_ = true;         // off in a background rebuild's fresh model
 
   // Scratch of the updates, sized at construction.
   Vector k_, v_, t_, u_, work_, xbuf_, mbuf_, ebuf_;

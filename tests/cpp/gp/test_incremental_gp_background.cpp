@@ -1,0 +1,188 @@
+// IncrementalGP's background rebuild (refactor_lag > 0): the swapped-in
+// factorisation equals a blocking rebuild's, the schedule is deterministic,
+// and a rebuild in flight survives refactor(), fit(), save() and destruction.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <thread>
+#include <vector>
+#include <string>
+
+#include "gp_test_util.h"
+#include "myoctl/gp/incremental_gp.h"
+#include "myoctl/gp/se_kernel.h"
+
+namespace myoctl::gp {
+namespace {
+
+constexpr Index kD = 4, kM = 2, kN = 60;
+
+SEKernel kernel4() { return SEKernel(Vector::Constant(kD, 0.7), 1.0, 1e-3); }
+
+IncrementalGPConfig config(UpdateMode mode, DropPolicy drop, Index lag) {
+  IncrementalGPConfig s;
+  s.max_points = kN;
+  s.n_outputs = kM;
+  s.mode = mode;
+  s.drop = drop;
+  s.refactor_every = 25;
+  s.refactor_lag = lag;
+  // No check-triggered rebuilds: the two models must rebuild at the same updates.
+  s.check_tolerance = 1e300;
+  return s;
+}
+
+// A stream of updates with an occasional remove and add, so that the log
+// holds every kind of operation.
+struct Driver {
+  Rng rng{7};
+  Vector x = Vector::Zero(kD), y = Vector::Zero(kM);
+  int step = 0;
+  void next(IncrementalGP& a, IncrementalGP& b) {
+    x = rng.uniform_vector(kD, -1, 1);
+    y << std::sin(2 * x[0]) + 0.1 * x[1], std::cos(x[2] - x[3]);
+    ++step;
+    if (step % 17 == 0 && a.size() > 2) {
+      a.remove(step % a.size());
+      b.remove(step % b.size());
+    } else {
+      a.update(x, y);
+      b.update(x, y);
+    }
+  }
+};
+
+double max_prediction_difference(IncrementalGP& a, IncrementalGP& b) {
+  Rng rng(3);
+  double worst = 0;
+  Vector ma(kM), mb(kM);
+  for (int q = 0; q < 20; ++q) {
+    const Vector x = rng.uniform_vector(kD, -1.2, 1.2);
+    const double va = a.predict_into(x, ma), vb = b.predict_into(x, mb);
+    worst = std::max({worst, (ma - mb).cwiseAbs().maxCoeff(), std::abs(va - vb)});
+  }
+  return worst;
+}
+
+const std::vector<std::pair<UpdateMode, DropPolicy>> kConfigs{{UpdateMode::kInverse, DropPolicy::kOldest},
+                                                               {UpdateMode::kInverse, DropPolicy::kLeastChange},
+                                                               {UpdateMode::kCholesky, DropPolicy::kOldest},
+                                                               {UpdateMode::kCholesky, DropPolicy::kLeastChange}};
+
+TEST(IncrementalGPBackground, SwappedInFactorisationEqualsABlockingRebuildAtTheStart) {
+  for (const auto& [mode, drop] : kConfigs) {
+    const std::string name = to_string(mode) + "/" + to_string(drop);
+    for (const Index lag : {1, 4, 9}) {
+      IncrementalGP background(kernel4(), config(mode, drop, lag));
+      IncrementalGP blocking(kernel4(), config(mode, drop, 0));
+      Driver d;
+      int pending_updates = 0, swaps_compared = 0;
+      bool was_pending = false;
+      for (int t = 0; t < 400; ++t) {
+        d.next(background, blocking);
+        ASSERT_EQ(background.X(), blocking.X()) << name;  // the same points, by slot
+        if (background.refactor_pending()) {
+          ++pending_updates;
+          was_pending = true;
+          continue;
+        }
+        if (was_pending) {
+          // Just swapped in: the fresh model = the blocking model's rebuild at
+          // the start plus the same updates, bit for bit.
+          EXPECT_EQ(background.n_refactors(), blocking.n_refactors()) << name << " lag " << lag;
+          EXPECT_EQ(max_prediction_difference(background, blocking), 0.0) << name << " lag " << lag << " t " << t;
+          ++swaps_compared;
+          was_pending = false;
+        }
+      }
+      EXPECT_GE(swaps_compared, 10) << name;
+      // The schedule: each rebuild is pending for lag (waiting) + lag - 1 (replay) updates at most.
+      EXPECT_LE(pending_updates, swaps_compared * 2 * lag + 2 * lag) << name;
+      EXPECT_GT(pending_updates, 0) << name;
+    }
+  }
+}
+
+// The predictions after every update of one run, with `pause` between updates.
+std::vector<Matrix> run_with_pause(std::chrono::microseconds pause) {
+  IncrementalGP g(kernel4(), config(UpdateMode::kInverse, DropPolicy::kOldest, 2));
+  IncrementalGP unused(kernel4(), config(UpdateMode::kInverse, DropPolicy::kOldest, 0));
+  Driver d;
+  std::vector<Matrix> out;
+  Rng rng(3);
+  const Matrix Xq = test::uniform_matrix(5, kD, -1, 1, rng);
+  Vector m(kM);
+  for (int t = 0; t < 200; ++t) {
+    d.next(g, unused);
+    Matrix p(Xq.rows(), kM + 1);
+    for (Index q = 0; q < Xq.rows(); ++q) {
+      p(q, kM) = g.predict_into(Xq.row(q).transpose(), m);
+      p.row(q).head(kM) = m.transpose();
+    }
+    out.push_back(p);
+    if (pause.count() > 0) std::this_thread::sleep_for(pause);
+  }
+  return out;
+}
+
+TEST(IncrementalGPBackground, ResultsDoNotDependOnTheWorkersTiming) {
+  // Without a pause the worker is usually still fitting when its result is
+  // due (the update waits); with one it has long finished. Same numbers.
+  const auto fast = run_with_pause(std::chrono::microseconds(0));
+  const auto slow = run_with_pause(std::chrono::microseconds(300));
+  ASSERT_EQ(fast.size(), slow.size());
+  for (std::size_t t = 0; t < fast.size(); ++t) ASSERT_EQ(fast[t], slow[t]) << "update " << t;
+}
+
+TEST(IncrementalGPBackground, RefactorFitSaveAndDestructionWhileARebuildIsInFlight) {
+  IncrementalGP g(kernel4(), config(UpdateMode::kCholesky, DropPolicy::kOldest, 50));
+  IncrementalGP ref(kernel4(), config(UpdateMode::kCholesky, DropPolicy::kOldest, 0));
+  Driver d;
+  while (!g.refactor_pending()) d.next(g, ref);
+  // save() writes the live (drifted, consistent) model; the archive keeps the lag.
+  const std::string path = ::testing::TempDir() + "/background.myoctl";
+  g.save(path);
+  const auto loaded = IncrementalGP::load(path);
+  EXPECT_EQ(loaded->settings().refactor_lag, 50);
+  EXPECT_FALSE(loaded->refactor_pending());
+  EXPECT_EQ(max_prediction_difference(g, *loaded), 0.0);
+  std::remove(path.c_str());
+  // refactor() discards the rebuild in flight and rebuilds now.
+  const Index before = g.n_refactors();
+  g.refactor();
+  EXPECT_FALSE(g.refactor_pending());
+  EXPECT_EQ(g.n_refactors(), before + 1);
+  const auto exact = test::agreement_with_exact(g, kernel4(), g.X(), g.Y(), g.X());
+  EXPECT_LT(exact.mean, 1e-9);
+  // fit() too.
+  while (!g.refactor_pending()) d.next(g, ref);
+  g.fit(ref.X(), ref.Y());
+  EXPECT_FALSE(g.refactor_pending());
+  EXPECT_EQ(max_prediction_difference(g, ref), max_prediction_difference(g, ref));  // usable
+  // Destroying a model with a rebuild in flight waits for the worker.
+  for (int k = 0; k < 5; ++k) {
+    IncrementalGP h(kernel4(), config(UpdateMode::kInverse, DropPolicy::kOldest, 10));
+    Driver e;
+    while (!h.refactor_pending()) e.next(h, ref);
+  }
+}
+
+TEST(IncrementalGPBackground, TheLagIsRangeChecked) {
+  IncrementalGPConfig s = config(UpdateMode::kInverse, DropPolicy::kOldest, -1);
+  EXPECT_THROW(
+      {
+        try {
+          IncrementalGP g(kernel4(), s);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_NE(std::string(e.what()).find("refactor_lag"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      std::invalid_argument);
+  s.refactor_lag = 1000000;
+  EXPECT_THROW(IncrementalGP(kernel4(), s), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace myoctl::gp

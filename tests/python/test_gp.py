@@ -361,10 +361,12 @@ def test_benchmark_runs_on_a_short_setting(tmp_path):
         if name.startswith("uniform/"):
             assert d["curve"][-1]["mean_rel_err"] < 1e-8, name
     sw = result["sliding_window"]
-    assert len(sw["results"]) == 4 and sw["refactor_every"] == gp.IncrementalGPConfig().refactor_every
+    # 2 scenarios x 2 modes, unpaced (blocking rebuild) and paced (blocking and background).
+    assert len(sw["results"]) == 12 and sw["refactor_every"] == gp.IncrementalGPConfig().refactor_every
+    assert sorted({r["refactor_lag"] for r in sw["results"].values()}) == [0, sw["paced"]["refactor_lag"]]
     for name, r in sw["results"].items():
         u = r["update"]
-        assert u["n"] == sw["updates"], name
+        assert u["n"] == r["updates"] == (sw["updates"] if r["period_s"] == 0 else min(sw["updates"], 3000)), name
         assert 0 < u["median_ms"] <= u["p99_ms"] <= u["p999_ms"] <= u["max_ms"], name
         assert np.isfinite(r["final_window"]["mean_rel_err"]) and np.isfinite(r["final_window"]["var_rel_err"]), name
 

@@ -445,3 +445,39 @@ def test_constructors_take_their_config_structs_whose_defaults_are_the_keywords(
         vision.OffscreenRenderer(manipulator, 32, 24, config=render)
     with pytest.raises(ValueError, match="backend"):
         observer.backend = "vulkan"
+
+
+@pytest.mark.parametrize("backend", ["egl", "osmesa"])
+def test_creating_and_destroying_renderers_leaks_neither_memory_nor_descriptors(backend):
+    # A fresh process per backend (one backend per process). After a warm-up,
+    # 60 more renderers made and dropped one by one: no file descriptor (a DRM
+    # node, an EGL display) stays open, and the resident set grows by less
+    # than 16 KB per renderer. A leaked GL + MuJoCo context costs megabytes;
+    # what remains is heap noise (measured 1-6 KB per renderer with EGL,
+    # sublinear in the count, ~2 KB with OSMesa).
+    code = textwrap.dedent(f"""
+        import gc, os, myoctl
+        from myoctl import vision
+        p = myoctl.sim.Plant("arm2_muscle4")
+        def rss_kb():
+            with open("/proc/self/statm") as f:
+                return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") // 1024
+        def make():
+            r = vision.OffscreenRenderer(p, 64, 48, backend="{backend}")
+            r.render(0)
+            del r
+            gc.collect()
+        for _ in range(15):
+            make()
+        fds, rss = len(os.listdir("/proc/self/fd")), rss_kb()
+        for _ in range(60):
+            make()
+        print(len(os.listdir("/proc/self/fd")) - fds, rss_kb() - rss)
+    """)
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    if res.returncode != 0 and "could not open" in res.stderr.lower():
+        pytest.skip(f"{backend} unavailable: {res.stderr.strip()[-200:]}")
+    assert res.returncode == 0, res.stderr
+    fd_growth, rss_growth_kb = map(int, res.stdout.split())
+    assert fd_growth == 0
+    assert rss_growth_kb < 60 * 16, f"{rss_growth_kb} KB more after 60 renderers"

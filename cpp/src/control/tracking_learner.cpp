@@ -18,6 +18,9 @@ gp::LocalGPSetConfig tracking_gp_defaults() {
   g.model.max_points = 300;
   g.min_closeness = 0.4;
   g.n_pred = 3;
+  // Rebuilds in the background: a local model's O(N³) rebuild never runs
+  // inside a control step (incremental_gp.h, "Bounded rebuild").
+  g.model.refactor_lag = 16;
   return g;
 }
 

@@ -52,13 +52,16 @@ GoalBabblingConfig config(InverseKernel kernel, bool random_babbling) {
   return c;
 }
 
-// Refactors of all local models so far: the one documented exception to
-// "never allocates" in IncrementalGP (an O(N³) rebuild with O(N²)
-// temporaries, triggered by its drift check or by refactor_every).
-Index refactors(const GoalBabbling& b) {
+// Rebuild events of all local models so far: the one documented exception
+// to "never allocates" in IncrementalGP. With refactor_lag = 0 the rebuild
+// (O(N³), O(N²) temporaries) runs in the step; with a lag (the tracking
+// default) the step that starts it allocates the worker thread, and the one
+// that swaps it in frees the old factorisation. Each start and each swap
+// changes this count.
+Index rebuild_events(const GoalBabbling& b) {
   const gp::LocalGPSet& gps = b.learner().gps();
   Index r = 0;
-  for (Index k = 0; k < gps.n_models(); ++k) r += gps.model(k).n_refactors();
+  for (Index k = 0; k < gps.n_models(); ++k) r += 2 * gps.model(k).n_refactors() + (gps.model(k).refactor_pending() ? 1 : 0);
   return r;
 }
 
@@ -68,15 +71,15 @@ struct Count {
 };
 
 // Runs step() while more() holds, counting the allocations of each step;
-// a step in which a local GP refactored is counted apart.
+// a step in which a local GP started or finished a rebuild is counted apart.
 template <class More, class Step>
 Count count_steps(const GoalBabbling& b, More more, Step step) {
   Count c;
   while (more()) {
-    const Index before = refactors(b);
+    const Index before = rebuild_events(b);
     const long n = test::count_allocations(step);
     ++c.steps;
-    if (refactors(b) != before) {
+    if (rebuild_events(b) != before) {
       ++c.refactor_steps;
     } else {
       c.allocations += n;

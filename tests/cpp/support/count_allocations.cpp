@@ -1,14 +1,17 @@
 #include "count_allocations.h"
 
-#include <atomic>
 #include <cerrno>
 #include <cstddef>
 
 namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
+// Per thread: the allocations of the thread that runs f(), not those of
+// worker threads it starts (a background GP rebuild allocates its model off
+// the control thread, which is the point). Static TLS of the executable, so
+// reading it never allocates.
+thread_local bool t_counting = false;
+thread_local long t_allocations = 0;
 inline void count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (t_counting) ++t_allocations;
 }
 }  // namespace
 
@@ -59,11 +62,11 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
 namespace myoctl::test {
 
 long count_allocations(const std::function<void()>& f) {
-  g_allocations = 0;
-  g_counting = true;
+  t_allocations = 0;
+  t_counting = true;
   f();
-  g_counting = false;
-  return g_allocations.load();
+  t_counting = false;
+  return t_allocations;
 }
 
 }  // namespace myoctl::test

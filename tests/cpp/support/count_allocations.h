@@ -11,7 +11,8 @@
 
 namespace myoctl::test {
 
-// Number of heap allocations the whole process makes while f() runs.
+// Number of heap allocations the calling thread makes while f() runs (those
+// of other threads, such as a background rebuild's worker, are not counted).
 long count_allocations(const std::function<void()>& f);
 
 }  // namespace myoctl::test

@@ -48,7 +48,8 @@ namespace myoctl::control {
 enum class InverseKernel { kSE, kLinear };
 
 // The tracking paper's local-GP sizes (its Table I ranges), not LocalGPSet's
-// generic defaults; model.n_inputs and model.n_outputs are set by the learner.
+// generic defaults, with model.refactor_lag = 16 (rebuilds off the control
+// step); model.n_inputs and model.n_outputs are set by the learner.
 gp::LocalGPSetConfig tracking_gp_defaults();
 
 struct TrackingLearnerConfig {

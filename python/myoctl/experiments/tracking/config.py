@@ -73,6 +73,10 @@ class LearnerConfig(Config):
     delay: int = setting(2, unit="control steps", range="[1, 100]",
                          doc="steps between a command and the displacement it is paired with")
     min_closeness: float = setting(0.3, range="[0, 1]", doc="a point closer than this to every model opens a new one")
+    refactor_lag: int = setting(16, unit="updates of one local GP", range="[0, 100000]",
+                                doc="0: a local GP's O(N^3) rebuild runs inside the control step that asks for it "
+                                    "(10-40 ms at 400 points here); > 0: in a worker thread, swapped in this many of "
+                                    "its updates later, >= 16 control periods (IncrementalGPConfig.refactor_lag)")
     max_displacement: float = setting(0.0, unit="m", range="[0, inf)",
                                       doc="cap on the wanted displacement (0 = no cap)")
 

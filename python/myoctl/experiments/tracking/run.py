@@ -119,6 +119,7 @@ def babbling_config(cfg: TrackingConfig, seed: int) -> control.GoalBabblingConfi
     gps.model.max_points = L.max_points
     gps.n_pred = L.n_pred
     gps.min_closeness = L.min_closeness
+    gps.model.refactor_lag = L.refactor_lag
     lc.gps = gps
     lc.feed_command = L.feed_command
     lc.esn_substeps = P.esn_substeps

@@ -89,8 +89,9 @@ class TaskSurface:
     """
 
     def __init__(self, points: np.ndarray):
-        self.coef, *_ = np.linalg.lstsq(self._basis(points[:, :2]), points[:, 2], rcond=None)
-        self.residual_m = float(np.sqrt(np.mean((self._basis(points[:, :2]) @ self.coef - points[:, 2]) ** 2)))
+        basis = self._basis(points[:, :2])
+        self.coef, *_ = np.linalg.lstsq(basis, points[:, 2], rcond=None)
+        self.residual_m = float(np.sqrt(np.mean((basis @ self.coef - points[:, 2]) ** 2)))
 
     @staticmethod
     def _basis(xy: np.ndarray) -> np.ndarray:
@@ -228,11 +229,10 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
     if cfg.trajectory.origin == "workspace" or hand.dims == 3:
         postures = _random_postures(plant, hand.index, seed, 100 if hand.dims == 3 else 40)
         surface = TaskSurface(postures) if hand.dims == 3 else None
+    obs = _settle_relaxed(plant)
     if cfg.trajectory.origin == "workspace":
-        obs = _settle_relaxed(plant)
         origin = postures[:40, :2].mean(axis=0)
     else:
-        obs = _settle_relaxed(plant)
         origin = plant.ground_truth().marker_positions[hand.index, :2].copy()
     traj = _trajectory(cfg.trajectory, origin)
     goals = trajectories.goal_set(traj, cfg.babbling.goal_enlarge, cfg.babbling.n_goals, seed)

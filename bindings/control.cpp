@@ -2,11 +2,108 @@
 #include "myoctl/control/exploration_noise.h"
 #include "myoctl/control/goal_babbling.h"
 #include "myoctl/control/tracking_learner.h"
+#include "myoctl/control/variance_regularized_controller.h"
 
 namespace myoctl::bindings {
 
+namespace {
+
+using namespace myoctl::control;
+
+// VrcConfig, VrcStep and VarianceRegularizedController
+// (variance_regularized_controller.h). The controller keeps the GIL for every
+// call (a solve takes about a millisecond): one call at a time per process.
+void bind_vrc_config(py::module_& m) {
+  py::class_<VrcConfig>(m, "VrcConfig", "Settings of a VarianceRegularizedController; defaults as the C++ struct.")
+      .def(py::init<>())
+      .def_readwrite("n_actions", &VrcConfig::n_actions,
+                     "the last n_actions inputs of the forward model are the action, >= 1")
+      .def_readwrite("lower", &VrcConfig::lower, "action lower bounds (n_actions,), finite (the paper: 0 bar)")
+      .def_readwrite("upper", &VrcConfig::upper, "action upper bounds (n_actions,), finite (the paper: 3 bar)")
+      .def_readwrite("error_weights", &VrcConfig::error_weights, "Q_ii >= 0 per output (P,); empty = all 1")
+      .def_readwrite("variance_weight", &VrcConfig::variance_weight,
+                     "c >= 0, the weight of the variance term (1 = Eq. 17's expectation, 0 = mean only)")
+      .def_readwrite("solver", &VrcConfig::solver,
+                     "gp.MinimizerConfig (default LD_MMA, 60 evaluations, 20 ms); a reference: c.solver.algorithm = "
+                     "'LD_SLSQP' changes c");
+}
+
+void bind_vrc_step(py::module_& m) {
+  py::class_<VrcStep>(m, "VrcStep", "One VRC step's outcome (a copy).")
+      .def_readonly("action", &VrcStep::action, "the command (n_actions,)")
+      .def_readonly("objective", &VrcStep::objective, "E[e^2] at the action")
+      .def_readonly("mean", &VrcStep::mean, "predicted next state at the action (P,)")
+      .def_readonly("variance", &VrcStep::variance, "its latent variance (P,)")
+      .def_readonly("status", &VrcStep::status, "NLopt's result, e.g. 'XTOL_REACHED', 'MAXEVAL_REACHED'")
+      .def_readonly("n_evaluations", &VrcStep::n_evaluations)
+      .def_readonly("capped", &VrcStep::capped, "stopped by the evaluation or time cap")
+      .def_readonly("failed", &VrcStep::failed, "NLopt reported a failure; the best point evaluated is used")
+      .def_readonly("solve_seconds", &VrcStep::solve_seconds, "wall time of the solve, s");
+}
+
+void bind_vrc(py::module_& m) {
+  py::class_<VarianceRegularizedController>(m, "VarianceRegularizedController", R"doc(
+Variance-regularised control (the pam_vrc paper, Eq. 17): each step, the
+action u minimising E[e^2](u) = sum_i Q_ii [(target_i - mu_i(x))^2 + c var_i(x)],
+x = [state; u], under one exact GP per output, solved with NLopt (LD_MMA by
+default) and the analytic gradient within [lower, upper], warm-started from
+the last action.
+
+Parameters
+----------
+gps : list of myoctl.gp.GaussianProcess
+    Fitted, one output each, all on the same inputs [state features; action]
+    (copied).
+config : VrcConfig
+
+Raises
+------
+ValueError
+    Bad settings, an unfitted or multi-output GP, mismatched inputs (each
+    named); in step/objective a state or target of the wrong size or not
+    finite (the controller is then unchanged).
+RuntimeError
+    The solve stopped because the model raised (the message names NLopt's
+    status).
+
+Notes
+-----
+Threading: keeps the GIL (one call at a time).
+)doc")
+      .def(py::init([](const std::vector<gp::GaussianProcess>& gps, const VrcConfig& config) {
+             return std::make_unique<VarianceRegularizedController>(std::make_unique<GpForwardModel>(gps), config);
+           }),
+           py::arg("gps"), py::arg("config") = VrcConfig{})
+      .def_property_readonly("n_state", &VarianceRegularizedController::n_state)
+      .def_property_readonly("n_actions", &VarianceRegularizedController::n_actions)
+      .def_property_readonly("n_outputs", &VarianceRegularizedController::n_outputs)
+      .def_property_readonly("config", [](const VarianceRegularizedController& c) { return c.config(); }, "a copy")
+      .def("step", [](VarianceRegularizedController& c, const VectorRef& state, const VectorRef& target) {
+             return VrcStep(c.step(state, target));
+           },
+           py::arg("state"), py::arg("target"), "The action for this state and desired next state (a VrcStep).")
+      .def("objective",
+           [](VarianceRegularizedController& c, const VectorRef& state, const VectorRef& target, const VectorRef& action) {
+             Vector grad(c.n_actions());
+             const double value = c.objective(state, target, action, grad);
+             return py::make_tuple(value, grad);
+           },
+           py::arg("state"), py::arg("target"), py::arg("action"), "(E[e^2], its gradient wrt the action).")
+      .def_property("last_action", [](const VarianceRegularizedController& c) { return Vector(c.last_action()); },
+                    [](VarianceRegularizedController& c, const VectorRef& a) { c.set_last_action(a); },
+                    "the warm start of the next step (set: clipped into the bounds)")
+      .def_property_readonly("n_steps", &VarianceRegularizedController::n_steps)
+      .def_property_readonly("n_capped", &VarianceRegularizedController::n_capped, "steps stopped by a cap")
+      .def_property_readonly("n_failed", &VarianceRegularizedController::n_failed, "steps NLopt reported failed");
+}
+
+}  // namespace
+
 void bind_control(py::module_& m) {
   using namespace myoctl::control;
+  bind_vrc_config(m);
+  bind_vrc_step(m);
+  bind_vrc(m);
 
   py::enum_<InverseKernel>(m, "InverseKernel", "Kernel of the local inverse models.")
       .value("SE", InverseKernel::kSE, "squared exponential (ARD): the paper's GPs")

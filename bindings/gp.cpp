@@ -22,6 +22,7 @@
 #include <utility>
 
 #include "bindings.h"
+#include "myoctl/gp/bounded_minimizer.h"
 #include "myoctl/core/errors.h"
 #include "myoctl/gp/gaussian_process.h"
 #include "myoctl/gp/hyperparameters.h"
@@ -655,8 +656,10 @@ grad : (n_params,) ndarray
         py::gil_scoped_release release;
         return fit_hyperparameters(X, Y, kernel0, s);
       },
-      "X"_a, "Y"_a, "kernel0"_a, "restarts"_a = 3, "seed"_a = 0, "lower"_a = 1e-5, "upper"_a = 1e5,
-      "max_evaluations"_a = 500, R"(Maximise the log marginal likelihood over the kernel's hyperparameters.
+      "X"_a, "Y"_a, "kernel0"_a, "restarts"_a = HyperparameterFitConfig{}.restarts,
+      "seed"_a = HyperparameterFitConfig{}.seed, "lower"_a = HyperparameterFitConfig{}.lower[0],
+      "upper"_a = HyperparameterFitConfig{}.upper[0], "max_evaluations"_a = HyperparameterFitConfig{}.max_evaluations,
+      R"(Maximise the log marginal likelihood over the kernel's hyperparameters.
 
 NLopt LD_LBFGS with the analytic gradient, in log space, inside box bounds;
 one start from kernel0 (clipped into the bounds) and `restarts` more drawn
@@ -759,8 +762,25 @@ void bind_configs(py::module_& m) {
 
 }  // namespace
 
+// MinimizerConfig and the algorithm names (bounded_minimizer.h): the solver
+// settings of the VRC controller and of studies over NLopt's algorithms.
+void bind_minimizer(py::module_& m) {
+  py::class_<MinimizerConfig>(m, "MinimizerConfig",
+                              "Settings of a bounded NLopt solve (bounded_minimizer.h); defaults as the C++ struct.")
+      .def(py::init<>())
+      .def_readwrite("algorithm", &MinimizerConfig::algorithm,
+                     "NLopt's name without NLOPT_: 'LD_MMA', 'LD_SLSQP', 'LD_LBFGS', 'LN_COBYLA', 'LN_BOBYQA', "
+                     "'GN_DIRECT_L', ... (minimizer_algorithms() lists them)")
+      .def_readwrite("max_evaluations", &MinimizerConfig::max_evaluations, "objective calls per solve, >= 1")
+      .def_readwrite("max_seconds", &MinimizerConfig::max_seconds, "wall time per solve, s, >= 0 (0 = no cap)")
+      .def_readwrite("ftol_rel", &MinimizerConfig::ftol_rel, "relative tolerance on the objective, >= 0")
+      .def_readwrite("xtol_rel", &MinimizerConfig::xtol_rel, "relative tolerance on x, >= 0");
+  m.def("minimizer_algorithms", &BoundedMinimizer::algorithm_names, "The NLopt algorithm names MinimizerConfig takes.");
+}
+
 void bind_gp(py::module_& m) {
   bind_configs(m);
+  bind_minimizer(m);
   bind_kernels(m);
   bind_models(m);
   bind_fitting(m);

@@ -1,4 +1,5 @@
-"""Controllers (C++ ``myoctl::control``): goal babbling with an ESN and online local GPs."""
+"""Controllers (C++ ``myoctl::control``): goal babbling with an ESN and online
+local GPs; variance-regularised control (VRC) under GP forward models."""
 from ._core.control import (  # noqa: F401
     BabblingStage,
     ExplorationNoiseConfig,
@@ -6,6 +7,9 @@ from ._core.control import (  # noqa: F401
     GoalBabblingConfig,
     InverseKernel,
     TrackingLearnerConfig,
+    VarianceRegularizedController,
+    VrcConfig,
+    VrcStep,
 )
 
 __all__ = [
@@ -15,4 +19,7 @@ __all__ = [
     "GoalBabblingConfig",
     "InverseKernel",
     "TrackingLearnerConfig",
+    "VarianceRegularizedController",
+    "VrcConfig",
+    "VrcStep",
 ]

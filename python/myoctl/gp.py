@@ -20,10 +20,12 @@ from ._core.gp import (  # noqa: F401
     LinearKernel,
     LocalGPSet,
     LocalGPSetConfig,
+    MinimizerConfig,
     SEKernel,
     SSGPR,
     fit_hyperparameters,
     log_marginal_likelihood,
+    minimizer_algorithms,
     select_subset,
 )
 
@@ -37,9 +39,11 @@ __all__ = [
     "LinearKernel",
     "LocalGPSet",
     "LocalGPSetConfig",
+    "MinimizerConfig",
     "SEKernel",
     "SSGPR",
     "fit_hyperparameters",
     "log_marginal_likelihood",
+    "minimizer_algorithms",
     "select_subset",
 ]

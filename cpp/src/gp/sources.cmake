@@ -1,5 +1,6 @@
 # Sources of the gp area (cpp/include/myoctl/gp), relative to cpp/.
 set(MYOCTL_GP_SOURCES
+  src/gp/bounded_minimizer.cpp
   src/gp/gaussian_process.cpp
   src/gp/hyperparameters.cpp
   src/gp/incremental_gp.cpp

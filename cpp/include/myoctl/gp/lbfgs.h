@@ -1,13 +1,10 @@
-// Bound-constrained minimisation with NLopt's LD_LBFGS.
+// Bound-constrained minimisation with NLopt's LD_LBFGS (a BoundedMinimizer,
+// bounded_minimizer.h, made for one solve).
 //
-// The objective is called through myoctl's own trampoline: any exception it
-// throws is caught there (never thrown through NLopt's C code, whose C++
-// wrapper would turn it into std::runtime_error("nlopt failure")), kept as a
-// std::exception_ptr, the run is force-stopped, and the original exception is
-// rethrown from minimize_lbfgs once NLopt has returned (STYLE.md, Errors).
-// Every other outcome is returned with NLopt's status; the result is the best
-// point evaluated, also when NLopt stops on a round-off or line-search
-// failure.
+// An exception the objective throws is rethrown unchanged once NLopt has
+// returned. Every other outcome is returned with
+// NLopt's status; the result is the best point evaluated, also when NLopt
+// stops on a round-off or line-search failure.
 #pragma once
 
 #include <functional>

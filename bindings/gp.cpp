@@ -37,6 +37,8 @@
 namespace myoctl::bindings {
 namespace {
 
+constexpr double kLowNoiseRatio = 1e-4;
+
 using namespace myoctl::gp;
 using namespace pybind11::literals;
 
@@ -203,6 +205,23 @@ void def_predictions(Class& cls) {
 }
 
 // The read-only interface of an IncrementalGP, bound on the model and on a
+// Inverse mode at a noise variance far below the signal's: K_y is so ill
+// conditioned that the Sherman-Morrison updates lose accuracy between
+// rebuilds (gp_bench.py: 1e-3 relative error at noise 1e-6, Cholesky 1e-11).
+// A RuntimeWarning, not an error: the tracking paper uses the inverse.
+void warn_if_inverse_at_low_noise(const Kernel& kernel, const IncrementalGPConfig& c) {
+  if (c.mode != UpdateMode::kInverse) return;
+  const Index d = kernel.n_inputs() > 0 ? kernel.n_inputs() : std::max<Index>(c.n_inputs, 1);
+  const double signal = kernel.self(Vector::Zero(d));
+  const double noise = kernel.noise_var();
+  if (signal > 0.0 && noise < kLowNoiseRatio * signal) {
+    const std::string msg = "IncrementalGP mode='inverse' with noise_var/signal = " + std::to_string(noise / signal) +
+                            " (< 1e-4): its updates drift (about 1e-3 relative at 1e-6); mode='cholesky' stays "
+                            "near 1e-11 (benchmarks/gp_bench.py)";
+    if (PyErr_WarnEx(PyExc_RuntimeWarning, msg.c_str(), 1) != 0) throw py::error_already_set();
+  }
+}
+
 // View of a local model.
 template <typename T, typename Class>
 void def_incremental_gp_reads(Class& cls) {
@@ -471,6 +490,7 @@ wait for them and run alone.)");
              s.check_tolerance = check_tolerance;
              s.variance_floor = variance_floor;
              s.n_inputs = n_inputs;
+             warn_if_inverse_at_low_noise(kernel, s);
              return std::make_unique<IncrementalGP>(kernel, s);
            }),
            "kernel"_a, "max_points"_a, "n_outputs"_a = IncrementalGPConfig{}.n_outputs,
@@ -479,7 +499,11 @@ wait for them and run alone.)");
            "refactor_lag"_a = IncrementalGPConfig{}.refactor_lag,
            "check_tolerance"_a = IncrementalGPConfig{}.check_tolerance,
            "variance_floor"_a = IncrementalGPConfig{}.variance_floor, "n_inputs"_a = IncrementalGPConfig{}.n_inputs)
-      .def(py::init<const Kernel&, const IncrementalGPConfig&>(), "kernel"_a, "config"_a,
+      .def(py::init([](const Kernel& kernel, const IncrementalGPConfig& config) {
+             warn_if_inverse_at_low_noise(kernel, config);
+             return std::make_unique<IncrementalGP>(kernel, config);
+           }),
+           "kernel"_a, "config"_a,
            "From an IncrementalGPConfig.")
       .def("add", write_method(&IncrementalGP::add), "x"_a, "y"_a,
            "Append (x (D,), y (M,)) as slot size. O(N²). RuntimeError when full.")
@@ -544,6 +568,7 @@ its own workspace; updates (update) wait for them and run alone.)");
              s.model.check_tolerance = check_tolerance;
              s.model.variance_floor = variance_floor;
              s.model.n_inputs = n_inputs;
+             warn_if_inverse_at_low_noise(kernel, s.model);
              return std::make_unique<LocalGPSet>(kernel, s);
            }),
            "kernel"_a, "max_models"_a = LocalGPSetConfig{}.max_models,
@@ -555,7 +580,11 @@ its own workspace; updates (update) wait for them and run alone.)");
            "refactor_lag"_a = LocalGPSetConfig{}.model.refactor_lag,
            "check_tolerance"_a = LocalGPSetConfig{}.model.check_tolerance,
            "variance_floor"_a = LocalGPSetConfig{}.model.variance_floor, "n_inputs"_a = LocalGPSetConfig{}.model.n_inputs)
-      .def(py::init<const Kernel&, const LocalGPSetConfig&>(), "kernel"_a, "config"_a, "From a LocalGPSetConfig.")
+      .def(py::init([](const Kernel& kernel, const LocalGPSetConfig& config) {
+             warn_if_inverse_at_low_noise(kernel, config.model);
+             return std::make_unique<LocalGPSet>(kernel, config);
+           }),
+           "kernel"_a, "config"_a, "From a LocalGPSetConfig.")
       .def("update", write_method(&LocalGPSet::update), "x"_a, "y"_a,
            "Train the closest local model on (x (D,), y (M,)), or open a new one.")
       .def_property_readonly("n_models", read_method(&LocalGPSet::n_models))

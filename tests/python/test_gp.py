@@ -539,3 +539,19 @@ def test_a_background_rebuild_swaps_in_what_a_blocking_one_holds(mode, tmp_path)
     assert myoctl.make_regressor("incremental_gp", 3, 2, refactor_lag=4).refactor_lag == 4
     with pytest.raises(ValueError, match="refactor_lag"):
         gp.IncrementalGP(k, max_points=10, refactor_lag=-1)
+
+
+def test_inverse_mode_at_low_noise_warns_and_a_1d_matrix_argument_is_explained():
+    with pytest.warns(RuntimeWarning, match="cholesky"):
+        gp.IncrementalGP(gp.SEKernel(np.ones(2), 1.0, 1e-7), max_points=10)
+    c = gp.LocalGPSetConfig()
+    with pytest.warns(RuntimeWarning, match="noise_var"):
+        gp.LocalGPSet(gp.SEKernel(np.ones(2), 1.0, 1e-7), c)
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        gp.IncrementalGP(gp.SEKernel(np.ones(2), 1.0, 1e-7), max_points=10, mode="cholesky")
+        gp.IncrementalGP(gp.SEKernel(np.ones(2), 1.0, 1e-2), max_points=10)
+    g = gp.IncrementalGP(gp.SEKernel(np.ones(3)), 10)
+    with pytest.raises(ValueError, match=r"got \(2, 1\) \(a 1-D array of length 2 is read as one column"):
+        g.fit(np.ones(2), np.ones((2, 1)))

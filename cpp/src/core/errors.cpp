@@ -84,6 +84,12 @@ void check_shape(const std::string& name, const Eigen::Ref<const Eigen::MatrixXd
     s << "wrong shape: expected (" << (rows >= 0 ? std::to_string(rows) : "any") << ", "
       << (cols >= 0 ? std::to_string(cols) : "any") << "), got (" << m.rows() << ", "
       << m.cols() << ")";
+    // Python's 1-D arrays arrive as one column: say so, rather than leave the
+    // user looking for the (n, 1) array they never made.
+    if (m.cols() == 1 && cols > 1) {
+      s << " (a 1-D array of length " << m.rows() << " is read as one column; pass shape (n, " << cols
+        << "), e.g. x[None, :] for one row)";
+    }
     throw_argument_error(name, s.str());
   }
 }

@@ -196,6 +196,10 @@ void bind_control(py::module_& m) {
       },
                              "the learner's state after the last step: the reservoir's (n_units,), or without it "
                              "its input (a copy)")
+      .def_property_readonly("refactor_wait_seconds", [](const GoalBabbling& g) {
+        ObjectLock lock(g);
+        return g.learner().gp_configured() ? g.learner().gps().refactor_wait_seconds() : 0.0;
+      }, "seconds the control steps have waited, in all, for a local GP's background rebuild (0 in a paced loop)")
       .def_property_readonly("n_models", [](const GoalBabbling& g) {
         ObjectLock lock(g);
         return g.learner().gp_configured() ? g.learner().gps().n_models() : Index{0};

@@ -244,6 +244,8 @@ void def_incremental_gp_reads(Class& cls) {
                              "a background rebuild (refactor_lag > 0) is in flight")
       .def_property_readonly("refactor_lag",
                              getter<T>([](const IncrementalGP& g) { return g.settings().refactor_lag; }))
+      .def_property_readonly("refactor_wait_seconds", read_method<T>(&IncrementalGP::refactor_wait_seconds),
+                             "seconds updates have waited for an unfinished background rebuild (0 when paced)")
       .def_property_readonly("last_check_residual", read_method<T>(&IncrementalGP::last_check_residual))
       .def("save", read_method<T>(&IncrementalGP::save), "path"_a);
 }

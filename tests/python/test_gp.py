@@ -527,6 +527,7 @@ def test_a_background_rebuild_swaps_in_what_a_blocking_one_holds(mode, tmp_path)
             for a, b in zip(bg.predict_batch(Xq), blocking.predict_batch(Xq)):
                 np.testing.assert_array_equal(a, b)
     assert swaps >= 10
+    assert bg.refactor_wait_seconds >= 0.0 and blocking.refactor_wait_seconds == 0.0
     # The lag is kept by archives, the config and the registry.
     bg.save(str(tmp_path / "bg.myoctl"))
     assert gp.IncrementalGP.load(str(tmp_path / "bg.myoctl")).refactor_lag == 5

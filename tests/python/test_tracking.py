@@ -125,8 +125,11 @@ def test_run_writes_result_and_figures(tmp_path):
     timing = saved["timing_s"]
     for key in ("stage_s", "control_step_ms", "hyperparameter_fit_s", "fit_wait_s"):
         assert key in timing, key
-    for key in ("mean", "p99", "p99_9", "max", "max_stage", "max_by_stage"):
+    for key in ("mean", "p99", "p99_9", "max", "max_stage", "max_by_stage", "rebuild_wait_total_s",
+                "steps_waiting_for_rebuild", "p99_9_without_rebuild_wait", "max_without_rebuild_wait"):
         assert key in timing["control_step_ms"], key
+    c = timing["control_step_ms"]
+    assert 0 <= c["max_without_rebuild_wait"] <= c["max"] and c["rebuild_wait_total_s"] >= 0
     # The fit ran in the background through its window, which the loop paced
     # at the control period; the fit step itself is in the step budget.
     assert timing["stage_s"]["fit"] >= 0.9 * 25 * 0.04

@@ -13,26 +13,13 @@
 // speed, so a seeded run gives the same numbers on any machine.
 #include "incremental_gp_background.h"
 
+#include <chrono>
 #include <stdexcept>
 #include <utility>
 
-#ifdef __linux__
-#include <sys/resource.h>
-#endif
+#include "myoctl/core/timer.h"
 
 namespace myoctl::gp {
-namespace {
-
-// The rebuild is background work: at the lowest priority (nice 19) it never
-// takes a core from the control loop that calls update() (on Linux a
-// thread has its own nice value; elsewhere this does nothing).
-void lower_this_threads_priority() {
-#ifdef __linux__
-  (void)setpriority(PRIO_PROCESS, 0, 19);
-#endif
-}
-
-}  // namespace
 
 IncrementalGP::RefactorJob::RefactorJob(const Kernel& k, const IncrementalGPConfig& live, Index n_inputs)
     : kernel(k.clone()),
@@ -66,7 +53,6 @@ void IncrementalGP::start_background_refactor() {
   // caller's thread does not touch until it has taken the result.
   RefactorJob* j = &job;
   job.result = std::async(std::launch::async, [j] {
-    lower_this_threads_priority();
     auto fresh = std::make_unique<IncrementalGP>(*j->kernel, j->fresh_settings);
     fresh->drift_control_ = false;
     fresh->fit(j->X.topRows(j->n), j->Y.topRows(j->n));
@@ -95,12 +81,17 @@ void IncrementalGP::advance_background_refactor() {
   RefactorJob& job = *job_;
   if (!job.fresh) {
     if (++job.age < settings_.refactor_lag) return;
+    // Waiting happens only when the updates come faster than real time (a
+    // simulation run flat out) or the machine is overloaded: timed apart.
+    const bool ready = job.result.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+    Timer wait;
     try {
       job.fresh = job.result.get();  // rethrows the worker's error (K_y not positive definite)
     } catch (...) {
       job.active = false;
       throw;
     }
+    if (!ready) refactor_wait_seconds_ += wait.seconds();
   }
   IncrementalGP& fresh = *job.fresh;
   for (int replayed = 0; replayed < 2 && job.count > 0; ++replayed) {

@@ -160,6 +160,12 @@ Index LocalGPSet::size() const {
   return n;
 }
 
+double LocalGPSet::refactor_wait_seconds() const {
+  double total = 0.0;
+  for (Index k = 0; k < n_models_; ++k) total += models_[static_cast<std::size_t>(k)]->refactor_wait_seconds();
+  return total;
+}
+
 void LocalGPSet::save(const std::string& path) const {
   ArchiveWriter w("LocalGPSet", kVersion);
   kernel_->save(w, "kernel.");

@@ -70,7 +70,8 @@
 // starts a worker thread that builds a fresh model of them; the live model
 // keeps updating on its drifted representation (and skips its checks) and
 // logs each add/replace/remove by position. `refactor_lag` updates after the
-// start the fresh model is taken, the logged operations are replayed on it
+// start the fresh model is taken (the update waits if the worker has not
+// finished: refactor_wait_seconds() counts that time), the logged operations are replayed on it
 // two per update (each an ordinary O(N²) update), and when the log is empty
 // its factorisation replaces the live one (a swap). The swapped-in
 // factorisation is bit for bit the one a blocking rebuild at the start
@@ -234,6 +235,10 @@ class IncrementalGP final : public OnlineRegressor {
   // A background rebuild is in flight (refactor_lag > 0): started, not yet
   // swapped in.
   bool refactor_pending() const;
+  // Seconds the caller's thread has waited, in all, for a background
+  // rebuild that was not finished when its result was due (updates arriving
+  // faster than real time, or an overloaded machine; 0 in a paced loop).
+  double refactor_wait_seconds() const { return refactor_wait_seconds_; }
 
   // Saves/loads under key prefix `prefix` of an open archive (LocalGPSet
   // stores its local models this way).
@@ -303,6 +308,7 @@ class IncrementalGP final : public OnlineRegressor {
 
   std::unique_ptr<RefactorJob> job_;  // refactor_lag > 0 only
   bool drift_control_ = true;         // off in a background rebuild's fresh model
+  double refactor_wait_seconds_ = 0.0;
 
   // Scratch of the updates, sized at construction.
   Vector k_, v_, t_, u_, work_, xbuf_, mbuf_, ebuf_;

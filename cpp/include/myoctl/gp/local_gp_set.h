@@ -109,6 +109,8 @@ class LocalGPSet final : public OnlineRegressor {
   Vector closeness(const VectorRef& x) const;
   // Total number of stored points.
   Index size() const;
+  // The local models' IncrementalGP::refactor_wait_seconds(), summed.
+  double refactor_wait_seconds() const;
 
  private:
   // Fills ws.w with the closeness to the open models; returns the closest.

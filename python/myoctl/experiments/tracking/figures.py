@@ -104,5 +104,6 @@ def summary(cfg: TrackingConfig, r: dict) -> str:
             f"{1e3 * m['rmse_m']:.1f} mm over {laps} laps = {m['rmse_relative']:.3f} of the semi-major axis; "
             f"still hand {m['reference_still_centre_relative']:.3f}, one step late "
             f"{m['reference_one_step_late_relative']:.3f}; "
-            f"{t['control_step_ms']['mean']:.2f} ms per control step (max {t['control_step_ms']['max']:.1f}) "
-            f"of {1e3 * cfg.plant.control_dt:.0f} ms")
+            f"{t['control_step_ms']['mean']:.2f} ms per control step (max {t['control_step_ms']['max']:.1f}; "
+            f"{t['control_step_ms'].get('max_without_rebuild_wait', t['control_step_ms']['max']):.1f} without "
+            f"waiting for a rebuild) of {1e3 * cfg.plant.control_dt:.0f} ms")

@@ -259,6 +259,7 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
                         bool(hooks.get("progress")))
     stage_time = {}
     ctrl_time = []  # every step from the one that starts the fit on: the control loop's budget
+    ctrl_wait = []  # of which waiting for a local GP's background rebuild (a run faster than real time)
     ctrl_stage = []  # the stage each of them ran in
     goal_dist, goal_start, last_goal = [], [], None
     t_stage = time.perf_counter()
@@ -272,11 +273,13 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
             time.sleep(max(0.0, next_tick - time.perf_counter()))
             next_tick += cfg.plant.control_dt
         pos = advance(u)
+        w0 = learner.refactor_wait_seconds
         t0 = time.perf_counter()
         u = learner.learn_step(sensors, pos)
         dt = time.perf_counter() - t0
         if before != S.WARMUP and (before != S.COLLECT or learner.stage != S.COLLECT):
             ctrl_time.append(dt)
+            ctrl_wait.append(learner.refactor_wait_seconds - w0)
             ctrl_stage.append(before.name.lower())
         if learner.stage == S.FIT and before == S.COLLECT:
             next_tick = time.perf_counter() + cfg.plant.control_dt
@@ -308,9 +311,11 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
     # hand after the step against traj[t + 1] (score()).
     lead = 1 if cfg.evaluation.protocol == "paper" else delay
     for t in range(laps * n):
+        w0 = learner.refactor_wait_seconds
         t0 = time.perf_counter()
         u = learner.track_step(sensors, pos, traj[(t + lead) % n])
         ctrl_time.append(time.perf_counter() - t0)
+        ctrl_wait.append(learner.refactor_wait_seconds - w0)
         ctrl_stage.append("track")
         pos = advance(u)
         sensed[t] = pos
@@ -324,6 +329,8 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
     stage_time["track"] = time.perf_counter() - t_stage
 
     ctrl_time = np.asarray(ctrl_time)
+    ctrl_wait = np.asarray(ctrl_wait)
+    ctrl_work = ctrl_time - ctrl_wait
     ev = cfg.evaluation
     metrics = score(sensed, traj, ev.protocol, ev.eval_laps, cfg.trajectory.semi_major)
     true_score = score(exact, traj, ev.protocol, ev.eval_laps, cfg.trajectory.semi_major)
@@ -356,7 +363,15 @@ def run(cfg: TrackingConfig, seed: int = 0, hooks: dict | None = None) -> dict:
                             "max": 1e3 * float(ctrl_time.max()), "steps": int(len(ctrl_time)),
                             "max_stage": ctrl_stage[int(np.argmax(ctrl_time))],
                             "max_by_stage": {k: 1e3 * float(max(t for t, g in zip(ctrl_time, ctrl_stage) if g == k))
-                                             for k in dict.fromkeys(ctrl_stage)}},
+                                             for k in dict.fromkeys(ctrl_stage)},
+                            # A local GP's background rebuild is due a fixed number of its updates after it
+                            # starts; a run faster than real time can reach that point before the worker is
+                            # done, and the step then waits. A paced loop (a robot) never does: the step's
+                            # own work is the time without that wait.
+                            "rebuild_wait_total_s": float(ctrl_wait.sum()),
+                            "steps_waiting_for_rebuild": int(np.count_nonzero(ctrl_wait > 0)),
+                            "p99_9_without_rebuild_wait": 1e3 * float(np.percentile(ctrl_work, 99.9)),
+                            "max_without_rebuild_wait": 1e3 * float(ctrl_work.max())},
         "hyperparameter_fit_s": learner.fit_seconds,
         "fit_wait_s": learner.fit_wait_seconds,
         "control_dt_s": cfg.plant.control_dt,

@@ -16,7 +16,12 @@ sharp steps) for STEPS control steps in closed loop on the synthetic pair;
 per algorithm: solve time per step (median, p99, max), evaluations, capped
 and failed solves, and the objective reached per step relative to the best
 any algorithm reached from the same state (the state sequence is replayed
-from LD_MMA's run, so every algorithm solves the same problems).
+from LD_MMA's run, so every algorithm solves the same problems). Then
+LD_MMA in closed loop with c = 0, 1, 1e4: how far the visited states lie
+from the training inputs, and the tracking error. The one-step controller
+drives this synthetic pair nearly bang-bang (most actions on the bounds):
+this benchmark measures the solver, not the paper's control result, which
+needs the PAM plant (issue 15's pam_vrc experiment).
 
 Target (issue 15): median LD_MMA solve <= 1 ms per step with 100 points.
 Results go to benchmarks/results/vrc.json and a table is printed.
@@ -42,6 +47,7 @@ HERE = Path(__file__).resolve().parent
 ALGORITHMS = ("LD_MMA", "LD_SLSQP", "LD_LBFGS", "LN_COBYLA", "LN_BOBYQA", "GN_DIRECT_L")
 P_MAX = 3.0            # bar, the paper's cap on the desired pressure
 ENCODER = np.radians(0.036)  # the paper's encoder resolution
+VARIANCE_WEIGHTS = (0.0, 1.0, 1e4)  # c of Eq. 17 (ours: 1 is the plain expectation)
 
 
 class SyntheticPair:
@@ -149,12 +155,16 @@ def main(argv=None):
         obj = r.pop("objectives")
         r["objective_over_best_median"] = float(np.median(obj / np.maximum(best, 1e-300)))
         r["objective_over_best_p99"] = float(np.percentile(obj / np.maximum(best, 1e-300), 99))
-    # The variance term: distance of the visited inputs to the nearest training input, c = 0 vs c = 1.
+    # The variance term: distance of the visited states to the nearest training
+    # input (standardised), and the closed-loop tracking, for c = 0, 1, 1e4.
     distance = {}
-    for c in (0.0, 1.0):
-        _, _, _, _, visited = run(g, "LD_MMA", None, ref[1:], closed_loop=True, c=c)
+    for c in VARIANCE_WEIGHTS:
+        vrc, _, _, _, visited = run(g, "LD_MMA", None, ref[1:], closed_loop=True, c=c)
         d = np.min(np.linalg.norm((visited[:, None, :7] - Xs[None, :, :7]) / Xs[:, :7].std(axis=0), axis=2), axis=1)
-        distance[f"c={c:g}"] = {"median": float(np.median(d)), "p90": float(np.percentile(d, 90))}
+        q_next = visited[1:, 0]  # the (quantised) angle each step reached
+        err = np.degrees(np.sqrt(np.mean((q_next - ref[1:len(q_next) + 1]) ** 2)))
+        distance[f"c={c:g}"] = {"median": float(np.median(d)), "p90": float(np.percentile(d, 90)),
+                                "tracking_rmse_deg": float(err)}
     result = {"benchmark": "vrc_bench", "issue": 15, "quick": args.quick, "machine": info,
               "versions": {"myoctl": myoctl.__version__},
               "setting": {"n_points": n_points, "n_inputs": int(Xs.shape[1]), "steps": steps,
@@ -174,8 +184,9 @@ def main(argv=None):
         print(f"{name:>12} {s['median_ms']:>10.3f} {s['p99_ms']:>8.3f} {s['max_ms']:>8.2f} {r['evaluations_median']:>6.0f} "
               f"{r['capped']:>6} {r['failed']:>6} {r['objective_over_best_median']:>9.3f} "
               f"{r['objective_over_best_p99']:>7.2f}")
-    print("distance of the visited states to the nearest training input (standardised): " +
-          ", ".join(f"{k}: median {v['median']:.2f}, p90 {v['p90']:.2f}" for k, v in distance.items()))
+    print("LD_MMA closed loop: distance of the visited states to the nearest training input (standardised), "
+          "tracking RMSE: " + ", ".join(f"{k}: median {v['median']:.2f}, p90 {v['p90']:.2f}, "
+                                        f"{v['tracking_rmse_deg']:.2f} deg" for k, v in distance.items()))
     print(f"written: {args.output}")
 
 

@@ -107,4 +107,4 @@ def test_benchmark_runs_on_a_short_setting(tmp_path):
     for name, r in result["algorithms"].items():
         assert 0 < r["solve"]["median_ms"] <= r["solve"]["p99_ms"] <= r["solve"]["max_ms"], name
         assert r["objective_over_best_median"] >= 1.0 - 1e-9, name
-    assert set(result["variance_term_distance_to_data"]) == {"c=0", "c=1"}
+    assert set(result["variance_term_distance_to_data"]) == {"c=0", "c=1", "c=10000"}

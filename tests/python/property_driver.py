@@ -266,6 +266,11 @@ def strategy_for(typ, ctx):
     elif base == "**kwargs":
         s = st.dictionaries(st.one_of(st.sampled_from(ctx.kwarg_names), st.text(max_size=6)),
                             st.one_of(floats, ints, st.booleans(), strings(ctx)), max_size=3)
+    elif base.startswith(("collections.abc.Sequence[", "list[")) and base.endswith("]"):
+        inner = strategy_for(base[base.index("[") + 1:-1], ctx)
+        if inner is None:
+            return None
+        s = st.one_of(st.lists(inner, max_size=3), st.sampled_from([None, 1, "x"]))
     elif base.startswith("myoctl._core."):
         cls = resolve(base)
         if cls is None or not FACTORIES.get(cls):
@@ -316,6 +321,12 @@ def _gp_fitted():
     g = _core.gp.GaussianProcess(_core.gp.SEKernel(np.ones(2)))
     g.fit(*_data(10, 2, 1))
     return g
+
+
+def _vrc():
+    g = _core.gp.GaussianProcess(_core.gp.SEKernel(np.ones(3)))
+    g.fit(*_data(10, 3, 1))
+    return _core.control.VarianceRegularizedController([g])
 
 
 def _hyper_fit():
@@ -395,6 +406,10 @@ FACTORIES = {
     ctl.GoalBabblingConfig: [lambda: ctl.GoalBabblingConfig()],
     ctl.InverseKernel: [lambda: ctl.InverseKernel.SE],
     ctl.TrackingLearnerConfig: [lambda: ctl.TrackingLearnerConfig()],
+    ctl.VarianceRegularizedController: [_vrc],
+    ctl.VrcConfig: [lambda: ctl.VrcConfig(), lambda: _vrc().config],
+    ctl.VrcStep: [lambda: _vrc().step(np.zeros(1), np.zeros(1))],
+    gp.MinimizerConfig: [lambda: gp.MinimizerConfig(), lambda: ctl.VrcConfig().solver],
     sim.Plant: [plant, lambda: plant("arm4_pam8")],
     sim.PlantDescription: [lambda: plant().description, lambda: plant("arm4_pam8").description],
     sim.Observation: [lambda: plant().observe()],

@@ -38,7 +38,9 @@ Targets (issue 13): no NaN, drift <= 1e-8 relative, RSS growth <= 1 MB over
 
 Usage: soak.py [--updates N] [--learners a,b,...] [--checkpoints K] [--in-process] [--output PATH]
 A quick smoke run: ``soak.py --updates 2000 --in-process`` (a few seconds). Results go to
-benchmarks/results/soak.json (written to a temporary name, then renamed).
+benchmarks/results/soak.json (written to a temporary name, then renamed); the GP
+learners' 10^6-update run is ``--learners incremental_gp,local_gp_set,ssgpr --output
+benchmarks/results/soak_gp.json``.
 """
 from __future__ import annotations
 
@@ -69,8 +71,11 @@ ESN_UNITS = 100
 # Learner settings: small enough that 10^6 updates of every learner run in a
 # few minutes on one core, large enough to exercise each update path (the GPs
 # are full after a few hundred samples, so every later update replaces).
+# IncrementalGP's refactor_every is prime (997, near the default 1000): with
+# the default, every checkpoint (a multiple of CHUNK) would fall right after a
+# rebuild and measure no drift at all.
 GP_OPTIONS = {
-    "incremental_gp": dict(max_points=150, noise_var=NOISE_VAR),
+    "incremental_gp": dict(max_points=150, noise_var=NOISE_VAR, refactor_every=997),
     "local_gp_set": dict(max_models=4, max_points_per_model=40, noise_var=NOISE_VAR),
     "ssgpr": dict(n_features=40, noise_var=NOISE_VAR),
 }

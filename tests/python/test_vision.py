@@ -447,6 +447,9 @@ def test_constructors_take_their_config_structs_whose_defaults_are_the_keywords(
         observer.backend = "vulkan"
 
 
+@pytest.mark.skipif("libasan" in os.environ.get("LD_PRELOAD", ""),
+                    reason="AddressSanitizer's quarantine keeps freed memory resident (make test-sanitize: "
+                           "+14 MB over 60 renderers); LeakSanitizer checks leaks there")
 @pytest.mark.parametrize("backend", ["egl", "osmesa"])
 def test_creating_and_destroying_renderers_leaks_neither_memory_nor_descriptors(backend):
     # A fresh process per backend (one backend per process). After a warm-up,

@@ -366,7 +366,8 @@ def test_benchmark_runs_on_a_short_setting(tmp_path):
     assert sorted({r["refactor_lag"] for r in sw["results"].values()}) == [0, sw["paced"]["refactor_lag"]]
     for name, r in sw["results"].items():
         u = r["update"]
-        assert u["n"] == r["updates"] == (sw["updates"] if r["period_s"] == 0 else min(sw["updates"], 3000)), name
+        assert u["n"] == r["updates"] == (sw["updates"] if r["period_s"] == 0
+                                          else min(sw["updates"], sw["paced"]["updates"])), name
         assert 0 < u["median_ms"] <= u["p99_ms"] <= u["p999_ms"] <= u["max_ms"], name
         assert np.isfinite(r["final_window"]["mean_rel_err"]) and np.isfinite(r["final_window"]["var_rel_err"]), name
 

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
-#include <stdexcept>
 
 #include "myoctl/core/errors.h"
 #include "myoctl/gp/bounded_minimizer.h"

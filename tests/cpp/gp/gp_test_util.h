@@ -7,14 +7,23 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "myoctl/core/archive.h"
 #include "myoctl/core/rng.h"
 #include "myoctl/core/types.h"
+#include "myoctl/gp/incremental_gp.h"
 #include "myoctl/gp/kernel.h"
 
 namespace myoctl::gp::test {
+
+// Every IncrementalGP update mode with every drop policy.
+inline const std::vector<std::pair<UpdateMode, DropPolicy>> kModeDropConfigs{
+    {UpdateMode::kInverse, DropPolicy::kOldest},
+    {UpdateMode::kInverse, DropPolicy::kLeastChange},
+    {UpdateMode::kCholesky, DropPolicy::kOldest},
+    {UpdateMode::kCholesky, DropPolicy::kLeastChange}};
 
 inline Matrix uniform_matrix(Index rows, Index cols, double lo, double hi, Rng& rng) {
   Matrix A(rows, cols);

@@ -39,13 +39,8 @@ Matrix query_points(std::uint64_t seed) {
 
 std::string config_name(UpdateMode m, DropPolicy p) { return to_string(m) + "/" + to_string(p); }
 
-const std::vector<std::pair<UpdateMode, DropPolicy>> kConfigs{{UpdateMode::kInverse, DropPolicy::kOldest},
-                                                               {UpdateMode::kInverse, DropPolicy::kLeastChange},
-                                                               {UpdateMode::kCholesky, DropPolicy::kOldest},
-                                                               {UpdateMode::kCholesky, DropPolicy::kLeastChange}};
-
 TEST(IncrementalGP, AddOneByOneEqualsTheExactGP) {
-  for (const auto& [mode, drop] : kConfigs) {
+  for (const auto& [mode, drop] : test::kModeDropConfigs) {
     IncrementalGP g(kernel5(), settings(mode, drop, 120));
     Stream s(1);
     Vector x, y;
@@ -60,7 +55,7 @@ TEST(IncrementalGP, AddOneByOneEqualsTheExactGP) {
 }
 
 TEST(IncrementalGP, MatchesExactGPAfterAThousandMixedAddReplaceRemoveOperations) {
-  for (const auto& [mode, drop] : kConfigs) {
+  for (const auto& [mode, drop] : test::kModeDropConfigs) {
     IncrementalGP g(kernel5(), settings(mode, drop, 500));
     Stream s(3);
     Matrix X0(450, kD), Y0(450, kM);
@@ -118,7 +113,7 @@ TEST(IncrementalGP, MatchesExactGPAfterTwentyThousandUpdatesAtFiveHundredPoints)
 }
 
 TEST(IncrementalGP, ReplaceKeepsTheSlotAndRemoveShiftsLaterSlotsInBothModes) {
-  for (const auto& [mode, drop] : kConfigs) {
+  for (const auto& [mode, drop] : test::kModeDropConfigs) {
     IncrementalGP g(kernel5(), settings(mode, drop, 30));
     Stream s(8);
     Vector x, y;
@@ -344,7 +339,7 @@ TEST(IncrementalGP, BadInputIsRejectedByNameAndLeavesTheModelUnchanged) {
 }
 
 TEST(IncrementalGP, SaveLoadRoundTripGivesIdenticalPredictionsAndIdenticalFutures) {
-  for (const auto& [mode, drop] : kConfigs) {
+  for (const auto& [mode, drop] : test::kModeDropConfigs) {
     IncrementalGP g(kernel5(), settings(mode, drop, 30));
     Stream s(16);
     Vector x, y;

@@ -65,13 +65,8 @@ double max_prediction_difference(IncrementalGP& a, IncrementalGP& b) {
   return worst;
 }
 
-const std::vector<std::pair<UpdateMode, DropPolicy>> kConfigs{{UpdateMode::kInverse, DropPolicy::kOldest},
-                                                               {UpdateMode::kInverse, DropPolicy::kLeastChange},
-                                                               {UpdateMode::kCholesky, DropPolicy::kOldest},
-                                                               {UpdateMode::kCholesky, DropPolicy::kLeastChange}};
-
 TEST(IncrementalGPBackground, SwappedInFactorisationEqualsABlockingRebuildAtTheStart) {
-  for (const auto& [mode, drop] : kConfigs) {
+  for (const auto& [mode, drop] : test::kModeDropConfigs) {
     const std::string name = to_string(mode) + "/" + to_string(drop);
     for (const Index lag : {1, 4, 9}) {
       IncrementalGP background(kernel4(), config(mode, drop, lag));

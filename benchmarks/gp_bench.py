@@ -22,9 +22,11 @@ One run measures, on the same machine:
 - the user's loop (issue 13): a sliding window of N = 1000 points over a
   smooth trajectory (each update adds a point and drops the oldest), 20,000
   updates each timed, median / p99 / p99.9 / max, both modes, the default
-  refactor_every; then 3,000 updates paced as a 2 ms control loop, the blocking
-  rebuild against the background one (refactor_lag = 256), and the drift
-  against a fresh exact GP on the final window
+  refactor_every; then 20,000 updates paced as a 2 ms control loop, the
+  blocking rebuild against the background one (refactor_lag = 400), beside
+  the machine's own jitter for a fixed O(N²) step paced the same way (a
+  learner's worst case cannot be better than that), and the drift against a
+  fresh exact GP on the final window
   (``--only sliding_window`` runs this section alone and replaces it in the
   existing JSON).
 
@@ -259,12 +261,14 @@ def percentiles(t):
 
 # The paced rows of the sliding-window section: a control loop of
 # PACED_PERIOD_S, PACED_UPDATES updates, the blocking rebuild (lag 0) against
-# the background one with PACED_LAG updates (0.5 s here, above the ~0.3 s a
-# rebuild at N = 1000 takes on this machine, so the update that takes the
-# result does not wait; 2 x lag stays below refactor_every).
+# the background one with PACED_LAG updates (0.8 s here). The worker has to
+# fit (about 0.33 s at N = 1000 in inverse mode on this machine, more while
+# the control thread shares the memory bus) and replay the lag's updates
+# (about 0.45 ms each) within the lag, or the update that swaps waits: 256
+# (0.5 s) was measured too short once in 20 rebuilds (a 127 ms wait).
 PACED_PERIOD_S = 0.002
-PACED_UPDATES = 3000
-PACED_LAG = 256
+PACED_UPDATES = 20000
+PACED_LAG = 400
 
 
 def sliding_window(n, updates, rng):
@@ -279,6 +283,10 @@ def sliding_window(n, updates, rng):
     out = {"N": n, "updates": updates, "refactor_every": defaults.refactor_every, "drop": "oldest",
            "paced": {"period_s": PACED_PERIOD_S, "updates": PACED_UPDATES, "refactor_lag": PACED_LAG},
            "scenarios": SLIDING_SCENARIOS, "results": {}}
+    # The jitter floor: a fixed rank-one update of an N×N matrix, paced as the rows below.
+    ref = _bench.time_rank_one(n, min(updates, PACED_UPDATES), PACED_PERIOD_S)
+    out["reference"] = {"what": "fixed symmetric rank-one update of an N×N matrix, paced as the paced rows",
+                        "period_s": PACED_PERIOD_S, "updates": int(ref.size), "update": percentiles(ref)}
     for name, sc in SLIDING_SCENARIOS.items():
         k = gp.SEKernel(np.full(sc["D"], sc["lengthscale"]), SIGNAL_VAR, sc["noise_var"])
         X, Y = trajectory(n + updates, sc["D"], sc["M"], rng)
@@ -300,6 +308,7 @@ def sliding_window(n, updates, rng):
                 "slowest": [{"update": int(i), "ms": float(1e3 * t[i])} for i in slowest],
                 "refactors": g.n_refactors - before[0], "check_refactors": g.n_check_refactors - before[1],
                 "schur_clamps": g.n_schur_clamps - before[2],
+                "refactor_wait_s": g.refactor_wait_seconds,
                 "final_window": {"mean_rel_err": em, "var_rel_err": ev}}
     return out
 
@@ -308,6 +317,9 @@ def print_sliding(sw):
     print(f"\nSliding window, N = {sw['N']} (add one, drop the oldest), refactor_every = {sw['refactor_every']}; "
           f"paced rows: a {1e3 * sw['paced']['period_s']:g} ms control loop: ms per update; drift vs a fresh exact "
           f"GP on the final window")
+    u = sw["reference"]["update"]
+    print(f"  {'machine jitter (rank-one, paced)':>32} ({sw['reference']['updates']:>5} steps): median {u['median_ms']:.3f} "
+          f"p99 {u['p99_ms']:.3f} p99.9 {u['p999_ms']:.3f} max {u['max_ms']:.1f} (max/median {u['max_over_median']:.0f})")
     for name, r in sw["results"].items():
         u, f = r["update"], r["final_window"]
         print(f"  {name:>32} ({r['updates']:>5} updates): median {u['median_ms']:.3f} p99 {u['p99_ms']:.3f} p99.9 {u['p999_ms']:.3f} "

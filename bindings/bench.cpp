@@ -92,6 +92,35 @@ void bind_gp_timing(py::module_& m) {
       "loop of that period (s).");
 
   m.def(
+      "time_rank_one",
+      [](Index n, Index count, double period_s) {
+        check_at_least("n", n, 1);
+        check_at_least("count", count, 1);
+        check_non_negative("period_s", period_s);
+        // The machine's own jitter for a step of an inverse update's size: a
+        // fixed symmetric rank-one update of an n×n matrix (the O(n²) memory
+        // pass of Eq. 6), paced like time_update. A learner cannot have a
+        // worst case below this reference's.
+        Matrix Q = Matrix::Identity(n, n);
+        const Vector v = Vector::Constant(n, 1e-3);
+        const Matrix none(count, 0);
+        const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(period_s));
+        const auto start = std::chrono::steady_clock::now();
+        Index i = 0;
+        Vector t = time_rows(none, none, [&](const Vector&, const Vector&) {
+          Q.selfadjointView<Eigen::Lower>().rankUpdate(v, -1e-9);
+        }, [&] {
+          if (period_s > 0.0) std::this_thread::sleep_until(start + (++i) * period);
+        });
+        t[0] += 0.0 * Q(n - 1, 0);
+        return t;
+      },
+      "n"_a, "count"_a, "period_s"_a = 0.0,
+      "Seconds of each of `count` fixed rank-one updates of an n×n matrix, paced by period_s as time_update: the "
+      "machine's jitter floor for an O(n²) step.");
+
+  m.def(
       "time_predict",
       [](OnlineRegressor& model, const MatrixRef& X) {
         check_shape("X", X, -1, model.n_inputs());

@@ -370,6 +370,8 @@ def test_benchmark_runs_on_a_short_setting(tmp_path):
                                           else min(sw["updates"], sw["paced"]["updates"])), name
         assert 0 < u["median_ms"] <= u["p99_ms"] <= u["p999_ms"] <= u["max_ms"], name
         assert np.isfinite(r["final_window"]["mean_rel_err"]) and np.isfinite(r["final_window"]["var_rel_err"]), name
+    ref = sw["reference"]["update"]
+    assert ref["n"] == min(sw["updates"], sw["paced"]["updates"]) and 0 < ref["median_ms"] <= ref["max_ms"]
 
 
 def _online_models():

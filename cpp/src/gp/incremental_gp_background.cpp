@@ -1,16 +1,19 @@
 // IncrementalGP's background rebuild (incremental_gp.h, "Bounded rebuild").
 //
-// Timeline of one rebuild, for lag L (all on the caller's thread except the
-// fit):
+// Timeline of one rebuild, for lag L:
 //   update t        the update asks for a rebuild: copy the n points, start
 //                   the worker (fit of a fresh model of them), return;
-//   t+1 .. t+L      each update is applied to the live model and logged;
-//   t+L             the fresh model is taken (waiting if the worker is late);
-//   t+L .. t+2L     each update is applied and logged, and two logged
-//                   operations are replayed on the fresh model;
-//   log empty       the fresh factorisation is swapped in.
-// The swap point depends only on the update count, never on the worker's
-// speed, so a seeded run gives the same numbers on any machine.
+//   t+1 .. t+L      each update is applied to the live model and logged; the
+//                   worker, once fitted, replays the logged operations on the
+//                   fresh model in order as they arrive;
+//   t+L             the log is closed, the fresh model taken (waiting only if
+//                   the worker is late) and its factorisation swapped in.
+// The control thread's cost per update is its own update plus an O(D + M)
+// log entry: the replay (one O(N²) update per logged operation, which on the
+// control thread tripled the cost of L updates) runs on the worker. The
+// swap point depends only on the update count, and the fresh model sees
+// the same operations in the same order whatever the worker's speed, so a
+// seeded run gives the same numbers on any machine.
 #include "incremental_gp_background.h"
 
 #include <chrono>
@@ -46,70 +49,91 @@ void IncrementalGP::start_background_refactor() {
   job.n = n;
   job.X.topRows(n) = X_.topRows(n);
   job.Y.topRows(n) = Y_.topRows(n);
-  job.head = job.count = 0;
+  {
+    std::lock_guard<std::mutex> lock(job.mu);
+    job.head = job.count = 0;
+    job.closing = job.discard = false;
+  }
   job.age = 0;
-  job.fresh.reset();
-  // The worker reads only the job's kernel, settings and copies, which the
-  // caller's thread does not touch until it has taken the result.
+  // The worker reads the job's kernel, settings and copies, which the
+  // caller's thread does not touch until it has taken the result, and the
+  // log under the job's lock.
   RefactorJob* j = &job;
-  job.result = std::async(std::launch::async, [j] {
-    auto fresh = std::make_unique<IncrementalGP>(*j->kernel, j->fresh_settings);
-    fresh->drift_control_ = false;
-    fresh->fit(j->X.topRows(j->n), j->Y.topRows(j->n));
-    return fresh;
-  });
+  job.result = std::async(std::launch::async, [j] { return j->build_and_replay(); });
   job.active = true;
+}
+
+std::unique_ptr<IncrementalGP> IncrementalGP::RefactorJob::build_and_replay() {
+  auto fresh = std::make_unique<IncrementalGP>(*kernel, fresh_settings);
+  fresh->drift_control_ = false;
+  fresh->fit(X.topRows(n), Y.topRows(n));
+  for (;;) {
+    std::unique_lock<std::mutex> lock(mu);
+    logged.wait(lock, [this] { return count > 0 || closing; });
+    if (count == 0 || discard) return fresh;  // closing with all applied, or not wanted
+    const Op& op = ring[head];
+    lock.unlock();
+    // The fresh model's positions follow the live model's (each operation
+    // moves rows the same way); its slots need not, so address by position.
+    switch (op.kind) {
+      case kAdd: fresh->add(op.x, op.y); break;
+      case kReplace: fresh->replace(fresh->slot_at(op.position), op.x, op.y); break;
+      default: fresh->remove(fresh->slot_at(op.position)); break;
+    }
+    lock.lock();
+    head = (head + 1) % ring.size();
+    --count;
+  }
 }
 
 void IncrementalGP::log_for_background(int kind, Index position, const VectorRef& x, const VectorRef& y) {
   RefactorJob& job = *job_;
-  if (job.count == job.ring.size()) {
-    // The schedule keeps at most `lag` entries (file comment).
-    throw std::logic_error("IncrementalGP: background rebuild log overflow");
+  {
+    std::lock_guard<std::mutex> lock(job.mu);
+    if (job.count == job.ring.size()) {
+      // The schedule logs at most `lag` entries per rebuild (file comment).
+      throw std::logic_error("IncrementalGP: background rebuild log overflow");
+    }
+    RefactorJob::Op& op = job.ring[(job.head + job.count) % job.ring.size()];
+    op.kind = kind;
+    op.position = position;
+    if (kind != RefactorJob::kRemove) {
+      op.x = x;
+      op.y = y;
+    }
+    ++job.count;
   }
-  RefactorJob::Op& op = job.ring[(job.head + job.count) % job.ring.size()];
-  op.kind = kind;
-  op.position = position;
-  if (kind != RefactorJob::kRemove) {
-    op.x = x;
-    op.y = y;
-  }
-  ++job.count;
+  job.logged.notify_one();
 }
 
 void IncrementalGP::advance_background_refactor() {
   RefactorJob& job = *job_;
-  if (!job.fresh) {
-    if (++job.age < settings_.refactor_lag) return;
-    // Waiting happens only when the updates come faster than real time (a
-    // simulation run flat out) or the machine is overloaded: timed apart.
-    const bool ready = job.result.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
-    Timer wait;
-    try {
-      job.fresh = job.result.get();  // rethrows the worker's error (K_y not positive definite)
-    } catch (...) {
-      job.active = false;
-      throw;
-    }
-    if (!ready) refactor_wait_seconds_ += wait.seconds();
+  if (++job.age < settings_.refactor_lag) return;
+  close_background_log(false);
+  // Waiting happens only when the updates come faster than real time (a
+  // simulation run flat out) or the machine is overloaded: timed apart.
+  const bool ready = job.result.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+  Timer wait;
+  std::unique_ptr<IncrementalGP> fresh;
+  try {
+    fresh = job.result.get();  // rethrows the worker's error (K_y not positive definite)
+  } catch (...) {
+    job.active = false;
+    throw;
   }
-  IncrementalGP& fresh = *job.fresh;
-  for (int replayed = 0; replayed < 2 && job.count > 0; ++replayed) {
-    const RefactorJob::Op& op = job.ring[job.head];
-    // The fresh model's positions follow the live model's (each operation
-    // moves rows the same way); its slots need not, so address by position.
-    switch (op.kind) {
-      case RefactorJob::kAdd: fresh.add(op.x, op.y); break;
-      case RefactorJob::kReplace: fresh.replace(fresh.slot_at(op.position), op.x, op.y); break;
-      default: fresh.remove(fresh.slot_at(op.position)); break;
-    }
-    job.head = (job.head + 1) % job.ring.size();
-    --job.count;
-  }
-  if (job.count > 0) return;
-  adopt_factorisation(fresh);
-  job.fresh.reset();
+  if (!ready) refactor_wait_seconds_ += wait.seconds();
+  adopt_factorisation(*fresh);
   job.active = false;
+}
+
+void IncrementalGP::close_background_log(bool discard) {
+  RefactorJob& job = *job_;
+  {
+    std::lock_guard<std::mutex> lock(job.mu);
+    job.closing = true;
+    job.discard = discard;
+  }
+  job.logged.notify_one();
 }
 
 void IncrementalGP::adopt_factorisation(IncrementalGP& fresh) {
@@ -130,13 +154,13 @@ void IncrementalGP::cancel_background_refactor() {
   if (!refactor_pending()) return;
   RefactorJob& job = *job_;
   if (job.result.valid()) {
+    close_background_log(true);
     job.result.wait();
     try {
       job.result.get();
     } catch (...) {  // a failed rebuild that is no longer wanted
     }
   }
-  job.fresh.reset();
   job.active = false;
 }
 

@@ -3,8 +3,10 @@
 // sources.
 #pragma once
 
+#include <condition_variable>
 #include <future>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "myoctl/gp/incremental_gp.h"
@@ -33,15 +35,26 @@ struct IncrementalGP::RefactorJob {
   Matrix X, Y;  // the points at the start, position order (C×D, C×M; n rows used)
   Index n = 0;
 
-  // The log, a ring of lag + 2 entries: during the lag it grows by one per
-  // update to `lag`; the replay then shrinks it by one per update.
+  // The worker's part: fits a fresh model of X, Y, then replays the logged
+  // operations on it in order as they arrive, until `closing` and the log
+  // is empty; returns the fresh model.
+  std::unique_ptr<IncrementalGP> build_and_replay();
+
+  // The log, a ring of lag + 2 entries, written by the caller's thread
+  // (slot (head + count) % size) and consumed by the worker (slot head,
+  // counted until it has been applied, so the two never touch one slot).
+  // It holds at most the `lag` operations logged while the worker is still
+  // fitting; once fitted, the worker keeps it near empty.
   std::vector<Op> ring;
-  std::size_t head = 0, count = 0;
+  std::size_t head = 0, count = 0;  // guarded by mu
+  bool closing = false;             // guarded by mu: no more operations come
+  bool discard = false;             // guarded by mu: the result is not wanted (stop early)
+  std::mutex mu;
+  std::condition_variable logged;   // count grew or closing was set
 
   bool active = false;
   Index age = 0;                 // updates since the start
   std::future<std::unique_ptr<IncrementalGP>> result;  // the worker's fresh model
-  std::unique_ptr<IncrementalGP> fresh;                // taken from `result` at age == lag
 };
 
 }  // namespace myoctl::gp

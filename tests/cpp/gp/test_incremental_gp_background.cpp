@@ -92,9 +92,10 @@ TEST(IncrementalGPBackground, SwappedInFactorisationEqualsABlockingRebuildAtTheS
         }
       }
       EXPECT_GE(swaps_compared, 10) << name;
-      // The schedule: each rebuild is pending for lag (waiting) + lag - 1 (replay) updates at most.
-      EXPECT_LE(pending_updates, swaps_compared * 2 * lag + 2 * lag) << name;
-      EXPECT_GT(pending_updates, 0) << name;
+      // The schedule: each rebuild is pending for exactly lag updates (the
+      // one that starts it and lag - 1 more; the last may be cut off).
+      EXPECT_GE(pending_updates, swaps_compared * lag) << name;
+      EXPECT_LE(pending_updates, (swaps_compared + 1) * lag) << name;
     }
   }
 }

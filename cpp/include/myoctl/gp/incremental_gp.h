@@ -69,15 +69,21 @@
 // lag the update that asks for it only copies the points (O(N (D + M))) and
 // starts a worker thread that builds a fresh model of them; the live model
 // keeps updating on its drifted representation (and skips its checks) and
-// logs each add/replace/remove by position. `refactor_lag` updates after the
-// start the fresh model is taken (the update waits if the worker has not
-// finished: refactor_wait_seconds() counts that time), the logged operations are replayed on it
-// two per update (each an ordinary O(N²) update), and when the log is empty
-// its factorisation replaces the live one (a swap). The swapped-in
-// factorisation is bit for bit the one a blocking rebuild at the start
-// followed by the same updates would hold. refactor(), fit() and the
-// destructor wait for a running worker and discard its result. The worker
-// reads only its own copies, so the threading contract below is unchanged.
+// logs each add/replace/remove by position; the worker, once it has fitted,
+// replays the logged operations on the fresh model as they arrive (each an
+// ordinary O(N²) update, off the control thread). `refactor_lag` updates
+// after the start the log is closed and the fresh factorisation replaces the
+// live one (a swap; the update waits if the worker has not caught up:
+// refactor_wait_seconds() counts that time). The swapped-in factorisation is
+// bit for bit the one a blocking rebuild at the start followed by the same
+// updates would hold. refactor(), fit() and the destructor stop a running
+// worker and discard its result. The worker reads only its own copies and
+// the log (under the rebuild's own lock), so the threading contract below is
+// unchanged.
+//
+// On 2 cores the worker's O(N³) fit and replay share the memory bus with the
+// control thread: the live updates slow down while it runs (benchmarks/
+// gp_bench.py, sliding_window, measures the spread).
 //
 // Predictive variance is the latent variance, clamped at variance_floor >= 0.
 //
@@ -144,11 +150,14 @@ struct IncrementalGPConfig {
   // Background rebuild (see "Bounded rebuild" above), in updates, >= 0. 0:
   // every rebuild runs inside the update that asks for it (O(N³) there). > 0:
   // that update hands a copy of the points to a worker thread and returns;
-  // `refactor_lag` updates later the rebuilt model is taken (waiting for the
-  // worker only if it has not finished), the updates made since are replayed
-  // on it two per update, and it replaces the drifted representation. Every
-  // update then costs at most about three ordinary ones, and the results are
-  // the same whatever the worker's timing.
+  // the worker also replays the updates made since, and `refactor_lag`
+  // updates later the rebuilt model replaces the drifted representation
+  // (waiting for the worker only if it has not caught up). Every update then
+  // costs about one ordinary update plus a log entry, and the results are
+  // the same whatever the worker's timing. In a loop of period T whose
+  // updates take u, choose lag >= fit_time / (T - u) with some margin (the
+  // worker fits, then replays the lag's updates): at N = 1000 in inverse
+  // mode, T = 2 ms, about 400 (benchmarks/gp_bench.py, sliding_window).
   Index refactor_lag = 0;
   // Lower bound on the predictive variance, >= 0 (squared output units).
   double variance_floor = 1e-12;
@@ -272,6 +281,7 @@ class IncrementalGP final : public OnlineRegressor {
   struct RefactorJob;
   void start_background_refactor();
   void advance_background_refactor();
+  void close_background_log(bool discard);  // no more operations; `discard`: stop replaying
   void cancel_background_refactor();
   void log_for_background(int kind, Index position, const VectorRef& x, const VectorRef& y);
   void adopt_factorisation(IncrementalGP& fresh);

@@ -2,7 +2,7 @@
 # Regenerates docs/results/tracking (the README's tracking table and figures)
 # and benchmarks/results/tracking_noise.json from the code at HEAD.
 # Seeds 100-109 are held out: the presets were tuned on seeds 0-9.
-# About 30 min on this project's 2-core machine. Then:
+# About 35 min on this project's 2-core machine. Then:
 #   myoctl report docs/results --out /tmp/report.html --readme README.md
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,4 +20,7 @@ $M run tracking --preset pam17 --seed 100 --out $D/pam17 --no-progress
 $M run tracking --preset pam17_lengths --seed 100 --out $D/pam17_lengths --no-progress
 $M sweep tracking --preset paper_sim1 $S --out $D/paper_sim1
 $M run tracking --preset paper_sim2 --seed 100 --out $D/paper_sim2 --no-progress
+$M run tracking --preset paper_pam17 --seed 100 --out $D/paper_pam17 --no-progress
+$M sweep tracking --preset sim1 --grid learner.feed_command=false,true --reference learner.feed_command=false $S \
+  --out $D/sim1_feed_command
 ${PYTHON:-.venv/bin/python} benchmarks/tracking_noise.py --seeds 5 --first-seed 100

@@ -49,13 +49,13 @@ def test_config_prints_resolved_toml_and_unknown_keys_name_the_closest():
     bad = myoctl("run", "tracking", "--set", "learner.dealy=2", check=False)
     assert bad.returncode == 2 and "did you mean 'learner.delay'" in bad.stderr
     bad = myoctl("run", "tracking", "--preset", "sim9", check=False)
-    assert bad.returncode == 2 and "sim1, sim2, pam17, paper_sim1" in bad.stderr
+    assert bad.returncode == 2 and "sim1, sim1_noisy, sim2, pam17, paper_sim1" in bad.stderr
 
 
 def test_help_lists_the_experiments_own_settings_with_units():
     out = myoctl("run", "tracking", "--help")
     assert "learner.delay = 2 [control steps; in [1, 100]]" in out.stdout
-    assert "--camera" in out.stdout and "presets: sim1, sim2, pam17, paper_sim1, paper_sim2, paper_pam17" in out.stdout
+    assert "--camera" in out.stdout and "presets: sim1, sim1_noisy, sim2, pam17, paper_sim1, paper_sim2, paper_pam17" in out.stdout
     out = myoctl("run", "muscle_sweep", "--help")
     assert "hold_s = 1.5 [s;" in out.stdout and "learner.delay" not in out.stdout
 

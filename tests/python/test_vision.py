@@ -453,16 +453,22 @@ def test_constructors_take_their_config_structs_whose_defaults_are_the_keywords(
 @pytest.mark.parametrize("backend", ["egl", "osmesa"])
 def test_creating_and_destroying_renderers_leaks_neither_memory_nor_descriptors(backend):
     # A fresh process per backend (one backend per process). After a warm-up,
-    # 60 more renderers made and dropped one by one: no file descriptor (a DRM
-    # node, an EGL display) stays open, and the resident set grows by less
-    # than 16 KB per renderer. A leaked GL + MuJoCo context costs megabytes;
+    # two batches of 40 renderers made and dropped one by one: no file
+    # descriptor (a DRM node, an EGL display) stays open, and the resident
+    # set grows by less than 16 KB per renderer in at least one batch (a leak
+    # grows in both). A leaked GL + MuJoCo context costs megabytes;
     # what remains is heap noise (measured 1-6 KB per renderer with EGL,
-    # sublinear in the count, ~2 KB with OSMesa).
+    # sublinear in the count, ~2 KB with OSMesa; once 17 KB with OSMesa while
+    # the rest of the suite ran beside it, before the heap was trimmed).
     code = textwrap.dedent(f"""
-        import gc, os, myoctl
+        import ctypes, gc, os, myoctl
         from myoctl import vision
         p = myoctl.sim.Plant("arm2_muscle4")
+        libc = ctypes.CDLL("libc.so.6")
         def rss_kb():
+            # Freed heap returned first: the renderer's driver threads leave
+            # glibc arenas behind whose free pages would count as growth.
+            libc.malloc_trim(0)
             with open("/proc/self/statm") as f:
                 return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") // 1024
         def make():
@@ -473,9 +479,13 @@ def test_creating_and_destroying_renderers_leaks_neither_memory_nor_descriptors(
         for _ in range(15):
             make()
         fds, rss = len(os.listdir("/proc/self/fd")), rss_kb()
-        for _ in range(60):
-            make()
-        print(len(os.listdir("/proc/self/fd")) - fds, rss_kb() - rss)
+        growth = []
+        for _ in range(2):  # two batches: a leak grows in both, a burst of heap noise in one
+            for _ in range(40):
+                make()
+            growth.append(rss_kb() - rss)
+            rss += growth[-1]
+        print(len(os.listdir("/proc/self/fd")) - fds, min(growth))
     """)
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     if res.returncode != 0 and "could not open" in res.stderr.lower():
@@ -483,4 +493,4 @@ def test_creating_and_destroying_renderers_leaks_neither_memory_nor_descriptors(
     assert res.returncode == 0, res.stderr
     fd_growth, rss_growth_kb = map(int, res.stdout.split())
     assert fd_growth == 0
-    assert rss_growth_kb < 60 * 16, f"{rss_growth_kb} KB more after 60 renderers"
+    assert rss_growth_kb < 40 * 16, f"{rss_growth_kb} KB more after 40 renderers (the smaller of two batches)"

@@ -18,7 +18,8 @@ _BEATS_NOTE = ("Welch's t-test over the sweep's seeds, p < 0.01 (the paper state
 
 def _rmse_claims(key: str, arm: str, model: str, paper: float) -> tuple:
     """The paper's RMSE on one arm: under its protocol (the headline) and under ours (labelled)."""
-    where = {"plant.model": model, "variant": "full"}
+    # The headline model: the full one, without the command fed back (§V-B, a setting measured apart).
+    where = {"plant.model": model, "variant": "full", "learner.feed_command": False}
     return (
         Claim(f"{key}_rmse", f"{arm}: tracking RMSE {paper:g}", f"{paper:g} (no unit stated)", "rmse_relative",
               "<=", paper, where=dict(where, **{"evaluation.protocol": "paper"}), protocol=_PAPER_NOTE,
@@ -47,6 +48,7 @@ CLAIMS = (_rmse_claims("sim1", "Sim1 (2-DOF arm, 4 muscles)", "arm2_muscle4", 0.
                   for v in VARIANTS[1:])
           + tuple(Claim(f"sim1_reservoir_{k}", f"Sim1: the reservoir state correlates with the joint {_PLURAL[k]}",
                         f"ρ ≈ {v:g}", f"reservoir_correlation.{k}", ">=", v,
-                        where={"plant.model": "arm2_muscle4", "variant": "full", "evaluation.protocol": "paper"},
+                        where={"plant.model": "arm2_muscle4", "variant": "full", "evaluation.protocol": "paper",
+                               "learner.feed_command": False},
                         protocol=_RESERVOIR_NOTE)
                   for k, v in PAPER_RESERVOIR_CORRELATION.items()))

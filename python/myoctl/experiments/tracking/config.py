@@ -173,6 +173,21 @@ SIM2 = with_overrides(SIM1, {  # arm6_muscle12: 6-DOF arm, 12 Hill muscles, elli
     "babbling.noise_stddev": 0.1, "babbling.goal_tolerance": 0.015, "babbling.n_goals": 300,
     "trajectory.semi_major": 0.15, "trajectory.semi_minor": 0.09,
 })
+# sim1 with a noisy hand marker (5 mm std per axis) and noisy muscle
+# lengths (0.5 mm): a camera-grade sensor (benchmarks/tracking_noise.py).
+# Tuned for the noise on seeds 0-9 (true-position error, mm, 10 seeds:
+# opt_obs 200 / 600 / 1000 at delay 3: 16.5 / 15.4 / 15.5, at delay 4: 19.6 /
+# 18.9 / 18.4; sim1's own 200 at delay 2: 16.9 on seeds 0-4; sim1 noise-free
+# 11.5 on seeds 0-4): a larger hyperparameter fit sees the noise level better,
+# and one more step of delay doubles the displacement each pair measures
+# against the same noise. Tried and rejected (seeds 0-4): an alpha-beta
+# filter on the measured position (alpha 0.15-0.5, beta 0-0.05, on the
+# learning pairs and the command or on the pairs only) lags the babbling
+# motions: 16.1 mm at best (alpha 0.5, beta 0), up to 76 mm.
+SIM1_NOISY = with_overrides(SIM1, {
+    "sensing.marker_noise_m": 0.005, "sensing.length_noise_m": 0.0005,
+    "babbling.opt_obs": 600, "learner.delay": 3,
+})
 # The 7-DOF arm with 17 PAMs, a figure 8 with 150 points. Commands are
 # pressures in bar (0..6): the exploration noise is in bar too. As the
 # paper's real arm, it senses the PAM pressures and cable tensions, no
@@ -216,7 +231,7 @@ PAPER_PAM17 = with_overrides(REAL, {
     "babbling.learn_steps": 20000, "babbling.opt_obs": 400, "babbling.fit_window_steps": 400,
 })
 # "pam17", not "real": a simulated arm like the paper's real one (17 PAMs), not hardware.
-PRESETS = {"sim1": SIM1, "sim2": SIM2, "pam17": REAL,
+PRESETS = {"sim1": SIM1, "sim1_noisy": SIM1_NOISY, "sim2": SIM2, "pam17": REAL,
            "paper_sim1": PAPER_SIM1, "paper_sim2": PAPER_SIM2, "paper_pam17": PAPER_PAM17,
            "pam17_lengths": PAM17_LENGTHS}
 

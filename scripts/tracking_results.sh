@@ -2,7 +2,7 @@
 # Regenerates docs/results/tracking (the README's tracking table and figures)
 # and benchmarks/results/tracking_noise.json from the code at HEAD.
 # Seeds 100-109 are held out: the presets were tuned on seeds 0-9.
-# About 35 min on this project's 2-core machine. Then:
+# About 25 min on this project's 2-core machine (measured at 17e0ae7). Then:
 #   myoctl report docs/results --out /tmp/report.html --readme README.md
 set -euo pipefail
 cd "$(dirname "$0")/.."

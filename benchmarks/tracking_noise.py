@@ -46,7 +46,8 @@ def main(argv=None) -> int:
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
     rows = {}
     for name, preset, overrides in CONDITIONS:
-        cfg = with_overrides(spec.preset(preset), noise if overrides is None else overrides)
+        overrides = noise if overrides is None else overrides
+        cfg = with_overrides(spec.preset(preset), overrides)
         res = sweep.run_sweep(spec, cfg, [], seeds, os.path.join(args.out, name), workers=args.workers,
                               metrics=["rmse_true_relative", "rmse_relative"], preset=preset)
         if res.failed:
@@ -55,7 +56,7 @@ def main(argv=None) -> int:
         r = res.summary["rows"]
         true = [x["rmse_true_m"] for x in r]
         rows[name] = {
-            "preset": preset, "overrides": noise if overrides is None else overrides,
+            "preset": preset, "overrides": overrides,
             "marker_noise_m": cfg.sensing.marker_noise_m, "length_noise_m": cfg.sensing.length_noise_m,
             "rmse_true_m": true, "rmse_measured_m": [x["rmse_m"] for x in r],
             "rmse_true_m_mean": float(np.mean(true)), "rmse_true_m_sd": float(np.std(true, ddof=1)),

@@ -40,6 +40,25 @@ Vector time_rows(const MatrixRef& X, const MatrixRef& Y, Timed timed, After afte
   return t;
 }
 
+// The untimed after() of a paced loop: call i starts at start + i * period
+// (it sleeps until then), as a robot's learner would be called; period 0:
+// back to back.
+class Pacer {
+ public:
+  explicit Pacer(double period_s)
+      : period_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(period_s))),
+        start_(std::chrono::steady_clock::now()) {}
+  void operator()() {
+    if (period_.count() > 0) std::this_thread::sleep_until(start_ + (++i_) * period_);
+  }
+
+ private:
+  std::chrono::steady_clock::duration period_;
+  std::chrono::steady_clock::time_point start_;
+  Index i_ = 0;
+};
+
 void bind_gp_timing(py::module_& m) {
   m.def(
       "memory_pass",
@@ -75,17 +94,8 @@ void bind_gp_timing(py::module_& m) {
       "time_update",
       [](OnlineRegressor& model, const MatrixRef& X, const MatrixRef& Y, double period_s) {
         check_non_negative("period_s", period_s);
-        if (period_s == 0.0) {
-          return time_rows(X, Y, [&model](const Vector& x, const Vector& y) { model.update(x, y); }, [] {});
-        }
-        // A control loop: update i starts at start + i * period (it sleeps
-        // until then), as a robot's learner would be called.
-        const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-            std::chrono::duration<double>(period_s));
-        const auto start = std::chrono::steady_clock::now();
-        Index i = 0;
         return time_rows(X, Y, [&model](const Vector& x, const Vector& y) { model.update(x, y); },
-                         [&] { std::this_thread::sleep_until(start + (++i) * period); });
+                         Pacer(period_s));
       },
       "model"_a, "X"_a, "Y"_a, "period_s"_a = 0.0,
       "Seconds of each update() (for a full IncrementalGP: a replace); period_s > 0 paces the calls as a control "
@@ -103,16 +113,10 @@ void bind_gp_timing(py::module_& m) {
         // worst case below this reference's.
         Matrix Q = Matrix::Identity(n, n);
         const Vector v = Vector::Constant(n, 1e-3);
-        const Matrix none(count, 0);
-        const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-            std::chrono::duration<double>(period_s));
-        const auto start = std::chrono::steady_clock::now();
-        Index i = 0;
+        const Matrix none(count, 0);  // count timed calls without data
         Vector t = time_rows(none, none, [&](const Vector&, const Vector&) {
           Q.selfadjointView<Eigen::Lower>().rankUpdate(v, -1e-9);
-        }, [&] {
-          if (period_s > 0.0) std::this_thread::sleep_until(start + (++i) * period);
-        });
+        }, Pacer(period_s));
         t[0] += 0.0 * Q(n - 1, 0);
         return t;
       },

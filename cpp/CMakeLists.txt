@@ -15,6 +15,7 @@ include(src/gp/sources.cmake)
 include(src/reservoir/sources.cmake)
 include(src/vision/sources.cmake)
 include(src/control/sources.cmake)
+include(src/bodyscheme/sources.cmake)
 
 add_library(myoctl SHARED
   ${MYOCTL_CORE_SOURCES}
@@ -23,6 +24,7 @@ add_library(myoctl SHARED
   ${MYOCTL_RESERVOIR_SOURCES}
   ${MYOCTL_VISION_SOURCES}
   ${MYOCTL_CONTROL_SOURCES}
+  ${MYOCTL_BODYSCHEME_SOURCES}
 )
 add_library(myoctl::myoctl ALIAS myoctl)
 set_target_properties(myoctl PROPERTIES EXPORT_NAME myoctl)

@@ -1,0 +1,155 @@
+// A learned body scheme (Sturm et al.): a Bayesian network of local models
+// between the robot's body parts (markers), its structure the spanning tree
+// of valid local models with the best quality (Eq. 4), used to predict the
+// parts' poses from the action signals (Eq. 8) and to reach a target with the
+// end effector (Eq. 10), and kept up to date for life when the body changes.
+//
+// Learning, one sample at a time (observe):
+//   - the sample is the action vector a (the requested joint angles; no
+//     proprioception) and the pose of each marker seen this frame (a missing
+//     marker is missing); every local model whose two parts were both seen
+//     learns Z_ij = Y_i⁻¹ Y_j (local_model.h: scored first, then trained or,
+//     if established and invalid, frozen);
+//   - the structure is searched over the valid models (spanning_tree.h,
+//     layers of complexity, weight = cost + penalty × relative complexity).
+//     Relative complexity (the paper's Eqs. 11–12, our reading): a model that
+//     belongs to a remembered structure costs no complexity, any other its
+//     number of action dependencies, so the search starts from the structures
+//     that explained the body before and replaces only the models that no
+//     longer hold;
+//   - every spanning tree found is remembered (the `memory` most recent
+//     distinct ones), with the models it uses: a body that returns to a state
+//     seen before is explained at once by a frozen model of that state;
+//   - after `patience` samples in a row without a valid spanning tree (the
+//     paper's |D_test| = 15), new local models are sampled: for every pair
+//     of parts across the components the valid models leave apart, one per
+//     subset of at most max_complexity actions, trained on the samples of
+//     those `patience` steps. Models that were never valid and belong to no
+//     remembered structure are dropped first.
+// Learning from scratch samples every pair of parts at every complexity up to
+// max_complexity at construction; start_empty = true leaves the pool empty
+// for an engineered start (add_model, then train with observe).
+//
+// Prediction: the poses of all parts relative to the root part, composing
+// the predicted transforms along the tree's path from the root (a model of
+// (i, j) is used as Z_ij from i and as Z_ij⁻¹ from j).
+//
+// Threading: none (observe and add_model change the model); the const
+// methods may run concurrently with each other. The Python binding holds a
+// per-object lock.
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "myoctl/bodyscheme/local_model.h"
+#include "myoctl/bodyscheme/spanning_tree.h"
+
+namespace myoctl::bodyscheme {
+
+struct BodySchemeConfig {
+  int n_parts = 2;                   // body parts = markers (>= 2)
+  int n_actions = 1;                 // action signals (>= 1)
+  int root = 0;                      // the part predictions are relative to
+  int max_complexity = 1;            // most actions one local model depends on, 0..n_actions
+  double complexity_penalty = 2.5;   // per action dependency, in cost units (>= 0); above 2 (a
+                                     // valid model's largest cost) the layered search is optimal
+  int patience = 15;                 // samples without a spanning tree before new models are sampled (>= 1)
+  int memory = 8;                    // remembered structures (>= 1)
+  int max_models = 4096;             // the pool never holds more (>= 1)
+  bool start_empty = false;          // false: sample every pair and subset at construction
+  LocalModelConfig local;
+
+  // Throws std::invalid_argument naming the first field out of range.
+  void validate() const;
+};
+
+// What one observe() did.
+struct ObserveReport {
+  int models_updated = 0;      // local models that saw both their parts
+  int outliers = 0;            // of those, samples flagged as outliers
+  bool tree_found = false;     // a valid spanning tree exists after the sample
+  int layer = -1;              // its highest complexity (-1 without a tree)
+  int models_sampled = 0;      // new local models sampled after this sample
+  int models_dropped = 0;
+};
+
+// A tree edge as the user sees it.
+struct StructureEdge {
+  int from = 0, to = 0;
+  std::vector<int> actions;
+  int model = -1;  // id of the local model (stable for the model's life)
+};
+
+class BodyScheme {
+ public:
+  explicit BodyScheme(const BodySchemeConfig& config);
+
+  const BodySchemeConfig& config() const { return config_; }
+
+  // a: dim n_actions, finite. observed: n_parts entries, nullopt for a part
+  // not seen; each seen pose a proper rigid transform (check_pose).
+  ObserveReport observe(const VectorRef& a, const std::vector<std::optional<Pose>>& observed);
+
+  // Adds a local model of parts (from, to) on the given actions (engineered
+  // structures, tests); returns its id. Same checks as LocalModel.
+  int add_model(int from, int to, std::vector<int> actions);
+
+  int n_models() const { return static_cast<int>(pool_.size()); }
+  const LocalModel& model(int id) const;
+  // The tree in use: the last valid spanning tree found (empty before any).
+  std::vector<StructureEdge> structure() const;
+  bool has_structure() const { return !tree_.empty() || config_.n_parts == 1; }
+  // Whether the structure in use was valid at the last sample.
+  bool structure_valid() const { return structure_valid_; }
+  int samples_without_tree() const { return without_tree_; }
+  int n_remembered() const { return static_cast<int>(memory_.size()); }
+
+  // Poses of every part relative to the root at actions a (dim n_actions),
+  // through the structure in use. std::logic_error without a structure.
+  std::vector<Pose> predict(const VectorRef& a) const;
+
+  // Eq. 10: actions that bring part `part`'s origin to `target` (in the root
+  // frame) through the learned forward model f: descent on ½‖f(a) − target‖²
+  // from a0 along the damped Gauss–Newton direction (JᵀJ + λ²I)⁻¹ Jᵀ r, with
+  // J = ∂f/∂a by central differences (h = 1e-4 rad), λ = 1e-3 m/rad, a
+  // backtracking line search, and a kept within [lower, upper]. Stops at
+  // ‖f(a) − target‖ <= tolerance (m), when no step improves, or after
+  // max_iterations.
+  struct ReachResult {
+    Vector actions;
+    double predicted_error = 0.0;  // ‖f(a) − target‖, m
+    int iterations = 0;
+  };
+  ReachResult reach(int part, const Eigen::Vector3d& target, const VectorRef& a0, const VectorRef& lower,
+                    const VectorRef& upper, int max_iterations = 200, double tolerance = 1e-5) const;
+
+ private:
+  struct Entry {
+    int id;
+    std::unique_ptr<LocalModel> model;
+  };
+  void sample_all();
+  int sample_across_components();
+  bool remembered(int id) const;
+  const LocalModel* find(int id) const;
+
+  BodySchemeConfig config_;
+  std::vector<Entry> pool_;
+  int next_id_ = 0;
+  std::vector<int> tree_;  // model ids of the structure in use
+  bool structure_valid_ = false;
+  std::deque<std::vector<int>> memory_;  // remembered trees (model ids), newest first
+  int without_tree_ = 0;
+  // The samples since the last spanning tree (at most patience): the
+  // training data of newly sampled models.
+  struct Sample {
+    Vector a;
+    std::vector<std::optional<Pose>> observed;
+  };
+  std::deque<Sample> recent_;
+};
+
+}  // namespace myoctl::bodyscheme

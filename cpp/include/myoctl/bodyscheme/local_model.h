@@ -1,0 +1,137 @@
+// One local model of a body scheme (Sturm et al., §IV-B): the relative
+// transform Z_ij between body parts i and j as a function of a subset A_ij of
+// the action signals (the requested joint angles), M(Z_ij | A_ij).
+//
+// Regression. Two exact GPs (gp::GaussianProcess) with a squared-exponential
+// kernel on the |A_ij| actions, one for the 9 rotation components and one
+// for the 3 translation components; every component is an independent GP
+// output (the paper's 12 independent components), on residuals from the
+// training window's mean, and the predicted rotation is re-normalised
+// (rigid_transform.h). Each GP's signal variance is the mean variance of its
+// components over the training window (at least its noise variance), so no
+// output scale has to be configured; the noise variances come from the
+// observation noise, σ²/3 per component. A model with no actions (|A_ij| = 0,
+// a rigid link) predicts the re-normalised window mean.
+//
+// Online protocol, one sample (a, Z) at a time through add():
+//   1. once trained, the model predicts Z from a before seeing it and
+//      records the errors (Eqs. 5–7) in its test window (the last
+//      test_window samples): every test error is out of sample;
+//   2. a sample whose error exceeds outlier_factor × the validity threshold
+//      is an outlier for this model (a flipped square-tag pose, a wrong
+//      detection): it is left out of the test error's mean and, once the
+//      model is established, out of its training window;
+//   3. the sample joins the training window (the last train_window samples)
+//      and the GPs are refitted, unless the model is established and invalid:
+//      an established model that stops predicting its data (a blocked joint,
+//      a bent link) is frozen as it was, kept for when the body returns to
+//      the state it describes, not retrained on the changed body.
+// Validity (the paper's test, θ = 3σ): at least min_test samples in the test
+// window, the mean translational error of its inliers < 3 σ_trans, the mean
+// rotational error < 3 σ_rot, and at least min_inlier_fraction of them
+// inliers (so a body change whose errors are all outliers is invalid too).
+// A model is established once it has been valid.
+//
+// Cost: add() refits two GPs of at most train_window points, O(W³) and
+// allocating; predict() is O(W |A|) and allocates its result.
+//
+// Threading: the const methods may run concurrently; add() needs exclusive
+// access.
+#pragma once
+
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "myoctl/bodyscheme/rigid_transform.h"
+#include "myoctl/gp/gaussian_process.h"
+
+namespace myoctl::bodyscheme {
+
+struct LocalModelConfig {
+  double sigma_translation = 0.01;   // m, RMS translational noise of an observed Z (> 0)
+  double sigma_rotation = 0.02;      // rad, RMS rotational noise of an observed Z (> 0)
+  double lengthscale = 1.0;          // rad, SE lengthscale on every action signal (> 0)
+  int train_window = 30;             // samples (the paper's 30), >= 1
+  int test_window = 15;              // samples (the paper's |D_test| = 15), >= 1
+  int min_test = 5;                  // test samples before a model can be valid, 1..test_window
+  double outlier_factor = 3.0;       // outlier gate in units of the threshold 3σ (>= 1)
+  double min_inlier_fraction = 0.8;  // of the test window, in (0, 1]
+
+  double threshold_translation() const { return 3.0 * sigma_translation; }
+  double threshold_rotation() const { return 3.0 * sigma_rotation; }
+  // Throws std::invalid_argument naming the first field out of range.
+  void validate() const;
+};
+
+// The model's record of one sample it predicted before training on it.
+struct SampleError {
+  TransformError error;
+  bool outlier = false;
+};
+
+// Over the test window: means of the inliers' errors (0 if none).
+struct TestError {
+  double translation = 0.0;  // m
+  double rotation = 0.0;     // rad
+  int n = 0;                 // samples in the window
+  int inliers = 0;
+  double inlier_fraction() const { return n > 0 ? static_cast<double>(inliers) / n : 0.0; }
+};
+
+class LocalModel {
+ public:
+  // Parts `from` != `to` (>= 0), `actions`: distinct indices into an action
+  // vector of n_actions signals (each in [0, n_actions), sorted on return).
+  LocalModel(int from, int to, std::vector<int> actions, int n_actions, const LocalModelConfig& config);
+
+  int from() const { return from_; }
+  int to() const { return to_; }
+  const std::vector<int>& actions() const { return actions_; }
+  int complexity() const { return static_cast<int>(actions_.size()); }
+  int n_actions() const { return n_actions_; }
+  const LocalModelConfig& config() const { return config_; }
+
+  // The sample (a: dim n_actions, finite; z: a proper rigid transform) is
+  // scored, then learnt as described above. Returns its error if the model
+  // could predict it (it had trained before), else nullopt.
+  std::optional<SampleError> add(const VectorRef& a, const Pose& z);
+
+  bool trained() const { return !train_.empty(); }
+  bool valid() const;
+  bool established() const { return established_; }
+  int n_train() const { return static_cast<int>(train_.size()); }
+  TestError test_error() const;
+  // The cost the structure search ranks valid models by: the inliers' mean
+  // translational plus rotational error, each relative to its threshold
+  // (so a valid model costs less than 2).
+  double cost() const;
+
+  // Predicted Z_ij at the actions a (dim n_actions). std::logic_error before
+  // the first sample.
+  Pose predict(const VectorRef& a) const;
+  // The error of the prediction at a against an observed z, without
+  // learning.
+  TransformError error(const VectorRef& a, const Pose& z) const;
+
+ private:
+  struct Sample {
+    Vector a;  // the model's actions (dim |A|)
+    Eigen::Matrix<double, 12, 1> z;
+  };
+  Vector select(const VectorRef& a) const;
+  void check_actions(const VectorRef& a) const;
+  void refit();
+
+  int from_, to_;
+  std::vector<int> actions_;
+  int n_actions_;
+  LocalModelConfig config_;
+  std::deque<Sample> train_;
+  std::deque<SampleError> test_;
+  bool established_ = false;
+  Eigen::Matrix<double, 12, 1> mean_ = Eigen::Matrix<double, 12, 1>::Zero();  // window mean
+  std::optional<gp::GaussianProcess> rotation_gp_, translation_gp_;           // |A| >= 1 only
+};
+
+}  // namespace myoctl::bodyscheme

@@ -1,0 +1,283 @@
+#include "myoctl/bodyscheme/body_scheme.h"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Cholesky>
+
+#include "myoctl/core/errors.h"
+
+namespace myoctl::bodyscheme {
+namespace {
+
+// Every subset of {0..n-1} of size <= k, smallest first, each sorted.
+std::vector<std::vector<int>> subsets_up_to(int n, int k) {
+  std::vector<std::vector<int>> out{{}};
+  for (int size = 1; size <= k; ++size) {
+    std::vector<int> idx(size);
+    std::iota(idx.begin(), idx.end(), 0);
+    while (true) {
+      out.push_back(idx);
+      int i = size - 1;
+      while (i >= 0 && idx[i] == n - size + i) --i;
+      if (i < 0) break;
+      ++idx[i];
+      for (int j = i + 1; j < size; ++j) idx[j] = idx[j - 1] + 1;
+    }
+  }
+  return out;
+}
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+}  // namespace
+
+void BodySchemeConfig::validate() const {
+  check_at_least("n_parts", n_parts, 2);
+  check_at_least("n_actions", n_actions, 1);
+  check_in_range("root", root, 0, n_parts - 1);
+  check_in_range("max_complexity", max_complexity, 0, n_actions);
+  check_non_negative("complexity_penalty", complexity_penalty);
+  check_at_least("patience", patience, 1);
+  check_at_least("memory", memory, 1);
+  check_at_least("max_models", max_models, 1);
+  local.validate();
+}
+
+BodyScheme::BodyScheme(const BodySchemeConfig& config) : config_(config) {
+  config_.validate();
+  if (!config_.start_empty) sample_all();
+}
+
+int BodyScheme::add_model(int from, int to, std::vector<int> actions) {
+  if (from < 0 || from >= config_.n_parts) {
+    throw_argument_error("from", "part " + std::to_string(from) + " out of range [0, " +
+                                     std::to_string(config_.n_parts) + ")");
+  }
+  if (to < 0 || to >= config_.n_parts) {
+    throw_argument_error("to", "part " + std::to_string(to) + " out of range [0, " +
+                                   std::to_string(config_.n_parts) + ")");
+  }
+  if (static_cast<int>(pool_.size()) >= config_.max_models) {
+    throw std::runtime_error("BodyScheme::add_model: the pool is full (max_models = " +
+                             std::to_string(config_.max_models) + ")");
+  }
+  if (static_cast<int>(actions.size()) > config_.n_actions) {
+    throw_argument_error("actions", "more indices than n_actions");
+  }
+  auto m = std::make_unique<LocalModel>(from, to, std::move(actions), config_.n_actions, config_.local);
+  pool_.push_back({next_id_, std::move(m)});
+  return next_id_++;
+}
+
+void BodyScheme::sample_all() {
+  const auto subsets = subsets_up_to(config_.n_actions, config_.max_complexity);
+  for (int i = 0; i < config_.n_parts; ++i) {
+    for (int j = i + 1; j < config_.n_parts; ++j) {
+      for (const auto& s : subsets) {
+        if (static_cast<int>(pool_.size()) >= config_.max_models) return;
+        add_model(i, j, s);
+      }
+    }
+  }
+}
+
+const LocalModel* BodyScheme::find(int id) const {
+  for (const Entry& e : pool_) {
+    if (e.id == id) return e.model.get();
+  }
+  return nullptr;
+}
+
+const LocalModel& BodyScheme::model(int id) const {
+  const LocalModel* m = find(id);
+  if (m == nullptr) throw_argument_error("id", "no local model " + std::to_string(id) + " in the pool");
+  return *m;
+}
+
+bool BodyScheme::remembered(int id) const {
+  for (const auto& tree : memory_) {
+    if (std::find(tree.begin(), tree.end(), id) != tree.end()) return true;
+  }
+  return false;
+}
+
+ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::optional<Pose>>& observed) {
+  check_size("a", a.size(), config_.n_actions);
+  check_finite("a", a);
+  check_size("observed", static_cast<Index>(observed.size()), config_.n_parts);
+  for (std::size_t i = 0; i < observed.size(); ++i) {
+    if (observed[i]) check_pose(("observed[" + std::to_string(i) + "]").c_str(), *observed[i]);
+  }
+
+  ObserveReport report;
+  for (Entry& e : pool_) {
+    const auto& yi = observed[e.model->from()];
+    const auto& yj = observed[e.model->to()];
+    if (!yi || !yj) continue;
+    ++report.models_updated;
+    const auto scored = e.model->add(a, relative_transform(*yi, *yj));
+    if (scored && scored->outlier) ++report.outliers;
+  }
+  recent_.push_back({a, observed});
+  if (static_cast<int>(recent_.size()) > config_.patience) recent_.pop_front();
+
+  std::vector<TreeEdge> edges;
+  std::vector<int> ids;
+  for (const Entry& e : pool_) {
+    if (!e.model->valid()) continue;
+    edges.push_back({e.model->from(), e.model->to(), remembered(e.id) ? 0 : e.model->complexity(), e.model->cost()});
+    ids.push_back(e.id);
+  }
+  const auto found = layered_spanning_tree(config_.n_parts, edges, config_.complexity_penalty);
+  if (found) {
+    std::vector<int> tree;
+    for (int k : found->edges) tree.push_back(ids[k]);
+    std::sort(tree.begin(), tree.end());
+    tree_ = tree;
+    structure_valid_ = true;
+    without_tree_ = 0;
+    recent_.clear();
+    report.tree_found = true;
+    report.layer = 0;
+    for (int k : found->edges) report.layer = std::max(report.layer, model(ids[k]).complexity());
+    const auto it = std::find(memory_.begin(), memory_.end(), tree);
+    if (it != memory_.end()) memory_.erase(it);
+    memory_.push_front(tree);
+    if (static_cast<int>(memory_.size()) > config_.memory) memory_.pop_back();
+    return report;
+  }
+  structure_valid_ = false;
+  if (++without_tree_ >= config_.patience) {
+    const std::size_t before = pool_.size();
+    pool_.erase(std::remove_if(pool_.begin(), pool_.end(),
+                               [&](const Entry& e) { return !e.model->established() && !remembered(e.id); }),
+                pool_.end());
+    report.models_dropped = static_cast<int>(before - pool_.size());
+    report.models_sampled = sample_across_components();
+    without_tree_ = 0;
+    recent_.clear();
+  }
+  return report;
+}
+
+int BodyScheme::sample_across_components() {
+  std::vector<int> parent(config_.n_parts);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const Entry& e : pool_) {
+    if (e.model->valid()) parent[find_root(parent, e.model->from())] = find_root(parent, e.model->to());
+  }
+  const auto subsets = subsets_up_to(config_.n_actions, config_.max_complexity);
+  int sampled = 0;
+  for (int i = 0; i < config_.n_parts; ++i) {
+    for (int j = i + 1; j < config_.n_parts; ++j) {
+      if (find_root(parent, i) == find_root(parent, j)) continue;
+      for (const auto& s : subsets) {
+        if (static_cast<int>(pool_.size()) >= config_.max_models) return sampled;
+        const int id = add_model(i, j, s);
+        LocalModel& m = *pool_.back().model;
+        for (const Sample& r : recent_) {
+          if (r.observed[i] && r.observed[j]) m.add(r.a, relative_transform(*r.observed[i], *r.observed[j]));
+        }
+        (void)id;
+        ++sampled;
+      }
+    }
+  }
+  return sampled;
+}
+
+std::vector<StructureEdge> BodyScheme::structure() const {
+  std::vector<StructureEdge> out;
+  for (int id : tree_) {
+    const LocalModel& m = model(id);
+    out.push_back({m.from(), m.to(), m.actions(), id});
+  }
+  return out;
+}
+
+std::vector<Pose> BodyScheme::predict(const VectorRef& a) const {
+  check_size("a", a.size(), config_.n_actions);
+  check_finite("a", a);
+  if (tree_.empty()) throw std::logic_error("BodyScheme::predict: no structure has been found yet");
+  std::vector<std::optional<Pose>> pose(config_.n_parts);
+  pose[config_.root] = Pose{};
+  // A tree of n parts: n - 1 passes over its edges place every part.
+  for (int pass = 0; pass + 1 < config_.n_parts; ++pass) {
+    for (int id : tree_) {
+      const LocalModel& m = model(id);
+      if (pose[m.from()] && !pose[m.to()]) {
+        pose[m.to()] = *pose[m.from()] * m.predict(a);
+      } else if (pose[m.to()] && !pose[m.from()]) {
+        pose[m.from()] = *pose[m.to()] * m.predict(a).inverse();
+      }
+    }
+  }
+  std::vector<Pose> out;
+  for (const auto& p : pose) out.push_back(p.value());
+  return out;
+}
+
+BodyScheme::ReachResult BodyScheme::reach(int part, const Eigen::Vector3d& target, const VectorRef& a0,
+                                          const VectorRef& lower, const VectorRef& upper, int max_iterations,
+                                          double tolerance) const {
+  check_in_range("part", part, 0, config_.n_parts - 1);
+  check_finite("target", target);
+  const Index n = config_.n_actions;
+  check_size("a0", a0.size(), n);
+  check_size("lower", lower.size(), n);
+  check_size("upper", upper.size(), n);
+  check_finite("a0", a0);
+  check_finite("lower", lower);
+  check_finite("upper", upper);
+  for (Index k = 0; k < n; ++k) {
+    if (!(lower(k) <= upper(k))) throw_argument_error("upper", "below lower at " + std::to_string(k));
+  }
+  check_at_least("max_iterations", max_iterations, 0);
+  check_positive("tolerance", tolerance);
+
+  const auto position = [&](const Vector& a) { return predict(a)[part].position; };
+  Vector a = a0.cwiseMax(lower).cwiseMin(upper);
+  Eigen::Vector3d r = position(a) - target;
+  ReachResult out;
+  const double h = 1e-4;        // rad, the finite-difference step
+  const double damping = 1e-3;  // m per rad, keeps the step bounded near singular poses
+  for (; out.iterations < max_iterations && r.norm() > tolerance; ++out.iterations) {
+    Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, n);
+    for (Index k = 0; k < n; ++k) {
+      Vector ap = a, am = a;
+      ap(k) += h;
+      am(k) -= h;
+      J.col(k) = (position(ap) - position(am)) / (2 * h);
+    }
+    // The damped Gauss–Newton direction (JᵀJ + λ²I)⁻¹ Jᵀ r: the gradient
+    // Jᵀ r of ½‖r‖² rescaled by the local curvature, which steepest descent
+    // lacks (it zigzags along the arm's badly scaled directions).
+    const Vector g = J.transpose() * r;
+    if (g.norm() < 1e-12) break;
+    const Matrix H = J.transpose() * J + damping * damping * Matrix::Identity(n, n);
+    const Vector direction = H.ldlt().solve(g);
+    double step = 1.0;
+    bool improved = false;
+    for (int k = 0; k < 30 && !improved; ++k, step *= 0.5) {
+      const Vector trial = (a - step * direction).cwiseMax(lower).cwiseMin(upper);
+      const Eigen::Vector3d rt = position(trial) - target;
+      if (rt.squaredNorm() < r.squaredNorm()) {
+        a = trial;
+        r = rt;
+        improved = true;
+      }
+    }
+    if (!improved) break;
+  }
+  out.actions = a;
+  out.predicted_error = r.norm();
+  return out;
+}
+
+}  // namespace myoctl::bodyscheme

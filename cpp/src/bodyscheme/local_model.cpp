@@ -1,0 +1,149 @@
+#include "myoctl/bodyscheme/local_model.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "myoctl/core/errors.h"
+#include "myoctl/gp/se_kernel.h"
+
+namespace myoctl::bodyscheme {
+
+void LocalModelConfig::validate() const {
+  check_positive("sigma_translation", sigma_translation);
+  check_positive("sigma_rotation", sigma_rotation);
+  check_positive("lengthscale", lengthscale);
+  check_at_least("train_window", train_window, 1);
+  check_at_least("test_window", test_window, 1);
+  check_in_range("min_test", min_test, 1, test_window);
+  if (!(outlier_factor >= 1.0) || !std::isfinite(outlier_factor)) {
+    throw_argument_error("outlier_factor", "must be finite and >= 1, got " + std::to_string(outlier_factor));
+  }
+  if (!(min_inlier_fraction > 0.0 && min_inlier_fraction <= 1.0)) {
+    throw_argument_error("min_inlier_fraction", "must be in (0, 1], got " + std::to_string(min_inlier_fraction));
+  }
+}
+
+LocalModel::LocalModel(int from, int to, std::vector<int> actions, int n_actions, const LocalModelConfig& config)
+    : from_(from), to_(to), actions_(std::move(actions)), n_actions_(n_actions), config_(config) {
+  config_.validate();
+  if (from < 0) throw_argument_error("from", "must be >= 0, got " + std::to_string(from));
+  if (to < 0) throw_argument_error("to", "must be >= 0, got " + std::to_string(to));
+  if (from == to) throw_argument_error("to", "equals from (" + std::to_string(from) + ")");
+  check_at_least("n_actions", n_actions, 0);
+  std::sort(actions_.begin(), actions_.end());
+  for (std::size_t i = 0; i < actions_.size(); ++i) {
+    if (actions_[i] < 0 || actions_[i] >= n_actions) {
+      throw_argument_error("actions", "index " + std::to_string(actions_[i]) + " out of range [0, " +
+                                          std::to_string(n_actions) + ")");
+    }
+    if (i > 0 && actions_[i] == actions_[i - 1]) {
+      throw_argument_error("actions", "index " + std::to_string(actions_[i]) + " repeated");
+    }
+  }
+}
+
+void LocalModel::check_actions(const VectorRef& a) const {
+  check_size("a", a.size(), n_actions_);
+  check_finite("a", a);
+}
+
+Vector LocalModel::select(const VectorRef& a) const {
+  Vector out(actions_.size());
+  for (std::size_t i = 0; i < actions_.size(); ++i) out(i) = a(actions_[i]);
+  return out;
+}
+
+std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
+  check_actions(a);
+  check_pose("z", z);
+  std::optional<SampleError> scored;
+  if (trained()) {
+    SampleError s;
+    s.error = error(a, z);
+    const double gate = config_.outlier_factor;
+    s.outlier = s.error.translation > gate * config_.threshold_translation() ||
+                s.error.rotation > gate * config_.threshold_rotation();
+    test_.push_back(s);
+    if (static_cast<int>(test_.size()) > config_.test_window) test_.pop_front();
+    scored = s;
+  }
+  const bool now_valid = valid();
+  if (now_valid) established_ = true;
+  if (established_ && (!now_valid || (scored && scored->outlier))) return scored;
+  train_.push_back({select(a), to_components(z)});
+  if (static_cast<int>(train_.size()) > config_.train_window) train_.pop_front();
+  refit();
+  return scored;
+}
+
+void LocalModel::refit() {
+  const Index n = static_cast<Index>(train_.size());
+  Matrix X(n, complexity());
+  Matrix Z(n, 12);
+  for (Index i = 0; i < n; ++i) {
+    X.row(i) = train_[i].a.transpose();
+    Z.row(i) = train_[i].z.transpose();
+  }
+  mean_ = Z.colwise().mean().transpose();
+  if (complexity() == 0) return;
+  const Matrix R = Z.leftCols(9).rowwise() - mean_.head<9>().transpose();
+  const Matrix T = Z.rightCols(3).rowwise() - mean_.tail<3>().transpose();
+  const double rot_noise = config_.sigma_rotation * config_.sigma_rotation / 3.0;
+  const double trans_noise = config_.sigma_translation * config_.sigma_translation / 3.0;
+  const Vector ls = Vector::Constant(complexity(), config_.lengthscale);
+  // Signal variance: the components' mean variance in the window, at least
+  // the noise (a model of an action that does not move the part fits noise).
+  const double rot_signal = std::max(R.squaredNorm() / (9.0 * n), rot_noise);
+  const double trans_signal = std::max(T.squaredNorm() / (3.0 * n), trans_noise);
+  rotation_gp_.emplace(gp::SEKernel(ls, rot_signal, rot_noise));
+  rotation_gp_->fit(X, R);
+  translation_gp_.emplace(gp::SEKernel(ls, trans_signal, trans_noise));
+  translation_gp_->fit(X, T);
+}
+
+Pose LocalModel::predict(const VectorRef& a) const {
+  check_actions(a);
+  if (!trained()) throw std::logic_error("LocalModel::predict: the model has no sample yet");
+  Eigen::Matrix<double, 12, 1> c = mean_;
+  if (complexity() > 0) {
+    const Vector x = select(a);
+    c.head<9>() += rotation_gp_->predict(x).mean;
+    c.tail<3>() += translation_gp_->predict(x).mean;
+  }
+  return from_components(c);
+}
+
+TransformError LocalModel::error(const VectorRef& a, const Pose& z) const {
+  check_pose("z", z);
+  return transform_error(predict(a), z);
+}
+
+TestError LocalModel::test_error() const {
+  TestError t;
+  t.n = static_cast<int>(test_.size());
+  for (const SampleError& s : test_) {
+    if (s.outlier) continue;
+    ++t.inliers;
+    t.translation += s.error.translation;
+    t.rotation += s.error.rotation;
+  }
+  if (t.inliers > 0) {
+    t.translation /= t.inliers;
+    t.rotation /= t.inliers;
+  }
+  return t;
+}
+
+bool LocalModel::valid() const {
+  const TestError t = test_error();
+  return t.n >= config_.min_test && t.inlier_fraction() >= config_.min_inlier_fraction &&
+         t.translation < config_.threshold_translation() && t.rotation < config_.threshold_rotation();
+}
+
+double LocalModel::cost() const {
+  const TestError t = test_error();
+  return t.translation / config_.threshold_translation() + t.rotation / config_.threshold_rotation();
+}
+
+}  // namespace myoctl::bodyscheme

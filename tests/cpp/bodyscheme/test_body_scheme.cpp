@@ -1,0 +1,183 @@
+// BodyScheme on synthetic chains: the learned structure is the true
+// kinematic chain (also with missing and flipped markers), prediction
+// through it, reaching a target, determinism, detecting a blocked joint and
+// recovering from it, returning at once to the remembered structure after
+// the repair, and argument checks.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "myoctl/bodyscheme/body_scheme.h"
+#include "planar_chain.h"
+
+namespace myoctl::bodyscheme {
+namespace {
+
+BodySchemeConfig config_for(const testing::PlanarChain& chain) {
+  BodySchemeConfig c;
+  c.n_parts = chain.n_parts();
+  c.n_actions = chain.n_joints();
+  c.local.sigma_translation = 0.005;
+  c.local.sigma_rotation = 0.03;
+  return c;
+}
+
+testing::PlanarChain noisy_chain(int links) {
+  testing::PlanarChain chain;
+  chain.lengths = std::vector<double>(links, 0.2);
+  chain.position_noise = 0.002;
+  chain.rotation_noise = 0.01;
+  return chain;
+}
+
+void babble(BodyScheme& scheme, const testing::PlanarChain& chain, Rng& rng, int n) {
+  for (int t = 0; t < n; ++t) {
+    const Vector q = rng.uniform_vector(chain.n_joints(), -1.2, 1.2);
+    scheme.observe(q, chain.observe(q, rng));
+  }
+}
+
+// The structure as (from, to, actions) triples, sorted.
+std::vector<std::tuple<int, int, std::vector<int>>> links(const BodyScheme& scheme) {
+  std::vector<std::tuple<int, int, std::vector<int>>> out;
+  for (const auto& e : scheme.structure()) out.emplace_back(e.from, e.to, e.actions);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+const std::vector<std::tuple<int, int, std::vector<int>>> kChain3{{0, 1, {0}}, {1, 2, {1}}, {2, 3, {2}}};
+
+TEST(BodyScheme, LearnsTheKinematicChainFromScratch) {
+  const auto chain = noisy_chain(3);
+  BodyScheme scheme(config_for(chain));
+  EXPECT_EQ(scheme.n_models(), 6 * 4);  // 6 pairs × (no action + 3 single actions)
+  Rng rng(7);
+  babble(scheme, chain, rng, 60);
+  ASSERT_TRUE(scheme.structure_valid());
+  EXPECT_EQ(links(scheme), kChain3);
+}
+
+TEST(BodyScheme, LearnsTheChainWithMissingAndFlippedMarkers) {
+  auto chain = noisy_chain(3);
+  chain.missing = 0.15;
+  chain.flipped = 0.05;
+  BodyScheme scheme(config_for(chain));
+  Rng rng(8);
+  babble(scheme, chain, rng, 120);
+  ASSERT_TRUE(scheme.has_structure());
+  EXPECT_EQ(links(scheme), kChain3);
+}
+
+TEST(BodyScheme, PredictsThroughTheTreeAndReachesATarget) {
+  const auto chain = noisy_chain(2);
+  BodyScheme scheme(config_for(chain));
+  Rng rng(9);
+  babble(scheme, chain, rng, 80);
+  ASSERT_TRUE(scheme.structure_valid());
+  // Prediction of the end marker relative to the base, against the truth.
+  double worst = 0;
+  for (int k = 0; k < 30; ++k) {
+    const Vector q = rng.uniform_vector(2, -1.0, 1.0);
+    const auto exact = chain.poses(q);
+    const auto predicted = scheme.predict(q);
+    EXPECT_EQ(predicted[0].position, Eigen::Vector3d::Zero());
+    worst = std::max(worst, (predicted[2].position - relative_transform(exact[0], exact[2]).position).norm());
+  }
+  EXPECT_LT(worst, 0.01);
+  // Reach a point the arm attains at q* (in the base marker's frame).
+  const Vector q_star = (Vector(2) << 0.6, -0.5).finished();
+  const auto exact = chain.poses(q_star);
+  const Eigen::Vector3d target = relative_transform(exact[0], exact[2]).position;
+  const Vector lo = Vector::Constant(2, -1.2), hi = Vector::Constant(2, 1.2);
+  const auto r = scheme.reach(2, target, Vector::Zero(2), lo, hi);
+  // The learned surface passes within its model error of the target, so
+  // the residual is not zero: the descent stops at the closest point, which
+  // is q* to within the model error.
+  EXPECT_LT(r.predicted_error, 0.01);
+  EXPECT_LT((r.actions - q_star).norm(), 0.03) << r.actions.transpose();
+  EXPECT_LT(r.iterations, 50);
+  const auto reached = chain.poses(r.actions);
+  EXPECT_LT((relative_transform(reached[0], reached[2]).position - target).norm(), 0.01);
+}
+
+TEST(BodyScheme, IsDeterministic) {
+  auto chain = noisy_chain(2);
+  chain.missing = 0.1;
+  BodyScheme a(config_for(chain)), b(config_for(chain));
+  Rng ra(11), rb(11);
+  babble(a, chain, ra, 50);
+  babble(b, chain, rb, 50);
+  const Vector q = Vector::Constant(2, 0.2);
+  EXPECT_EQ(a.predict(q)[2].position, b.predict(q)[2].position);
+  EXPECT_EQ(links(a), links(b));
+}
+
+TEST(BodyScheme, DetectsABlockedJointRecoversAndReturnsAfterTheRepair) {
+  auto chain = noisy_chain(2);
+  const BodySchemeConfig c = config_for(chain);
+  BodyScheme scheme(c);
+  Rng rng(12);
+  babble(scheme, chain, rng, 60);
+  ASSERT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {1}}}));
+
+  // Block the end-effector joint: the structure turns invalid within a few
+  // samples, and after `patience` samples a rigid model of the last link
+  // (no action) is sampled and found.
+  chain.block(1, 0.4);
+  int detected = -1, recovered = -1;
+  for (int t = 0; t < 40 && recovered < 0; ++t) {
+    const Vector q = rng.uniform_vector(2, -1.2, 1.2);
+    const ObserveReport r = scheme.observe(q, chain.observe(q, rng));
+    if (detected < 0 && !r.tree_found) detected = t;
+    if (detected >= 0 && r.tree_found) recovered = t;
+  }
+  EXPECT_GE(detected, 0);
+  EXPECT_LE(detected, 5);
+  ASSERT_GE(recovered, c.patience - 1);
+  EXPECT_LE(recovered, c.patience + 10);
+  EXPECT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {}}}));
+
+  // Repair: the remembered model of the moving joint explains the body again
+  // as soon as its test window has flushed, without sampling.
+  chain.release(1);
+  int back = -1, sampled = 0;
+  for (int t = 0; t < 30 && back < 0; ++t) {
+    const Vector q = rng.uniform_vector(2, -1.2, 1.2);
+    const ObserveReport r = scheme.observe(q, chain.observe(q, rng));
+    sampled += r.models_sampled;
+    if (r.tree_found && links(scheme)[1] == std::make_tuple(1, 2, std::vector<int>{1})) back = t;
+  }
+  EXPECT_GE(back, 0);
+  EXPECT_EQ(sampled, 0);
+}
+
+TEST(BodyScheme, ChecksItsArguments) {
+  BodySchemeConfig c;
+  c.n_parts = 3;
+  c.n_actions = 2;
+  c.root = 3;
+  EXPECT_THROW(BodyScheme{c}, std::invalid_argument);
+  c.root = 0;
+  c.max_complexity = 3;
+  EXPECT_THROW(BodyScheme{c}, std::invalid_argument);
+  c.max_complexity = 1;
+  BodyScheme scheme(c);
+  EXPECT_THROW(scheme.predict(Vector::Zero(2)), std::logic_error);
+  std::vector<std::optional<Pose>> obs(3, Pose{});
+  EXPECT_THROW(scheme.observe(Vector::Zero(3), obs), std::invalid_argument);
+  obs.pop_back();
+  EXPECT_THROW(scheme.observe(Vector::Zero(2), obs), std::invalid_argument);
+  obs.push_back(Pose{});
+  obs[1]->position(0) = std::nan("");
+  try {
+    scheme.observe(Vector::Zero(2), obs);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("observed[1]"), std::string::npos);
+  }
+  EXPECT_THROW(scheme.add_model(0, 3, {}), std::invalid_argument);
+  EXPECT_THROW(scheme.model(12345), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace myoctl::bodyscheme

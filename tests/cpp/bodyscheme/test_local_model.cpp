@@ -1,0 +1,149 @@
+// LocalModel: learns a revolute link from noisy samples to within the noise,
+// tells the right action dependency from a wrong one, leaves a flipped tag
+// out as an outlier, freezes when the body changes and is valid again when
+// it changes back, and checks its arguments.
+#include <gtest/gtest.h>
+
+#include "myoctl/bodyscheme/local_model.h"
+#include "planar_chain.h"
+
+namespace myoctl::bodyscheme {
+namespace {
+
+LocalModelConfig noisy_config() {
+  LocalModelConfig c;
+  c.sigma_translation = 0.005;  // m: the chain's 2 mm per axis per marker, for a relative transform
+  c.sigma_rotation = 0.03;      // rad
+  return c;
+}
+
+testing::PlanarChain noisy_chain() {
+  testing::PlanarChain chain;
+  chain.position_noise = 0.002;
+  chain.rotation_noise = 0.01;
+  return chain;
+}
+
+// Feeds n babbling samples of link (from, to) of `chain` to `m`; returns the
+// number the model flagged as outliers.
+int feed(LocalModel& m, const testing::PlanarChain& chain, Rng& rng, int n) {
+  int outliers = 0;
+  for (int t = 0; t < n; ++t) {
+    const Vector q = rng.uniform_vector(chain.n_joints(), -1.2, 1.2);
+    const auto obs = chain.observe(q, rng);
+    const auto s = m.add(q, relative_transform(*obs[m.from()], *obs[m.to()]));
+    outliers += s && s->outlier;
+  }
+  return outliers;
+}
+
+TEST(LocalModel, LearnsARevoluteLinkToWithinTheNoise) {
+  const auto chain = noisy_chain();
+  Rng rng(1);
+  LocalModel m(1, 2, {1}, 2, noisy_config());
+  EXPECT_FALSE(m.trained());
+  EXPECT_THROW(m.predict(Vector::Zero(2)), std::logic_error);
+  feed(m, chain, rng, 60);
+  EXPECT_TRUE(m.valid());
+  EXPECT_TRUE(m.established());
+  EXPECT_EQ(m.n_train(), 30);
+  const TestError t = m.test_error();
+  EXPECT_EQ(t.n, 15);
+  EXPECT_LT(t.translation, m.config().threshold_translation());
+  // Against the exact transform the model is better than one observation.
+  double model_error = 0, observation_error = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Vector q = rng.uniform_vector(2, -1.0, 1.0);
+    const auto exact = chain.poses(q);
+    const auto seen = chain.observe(q, rng);
+    const Pose truth = relative_transform(exact[1], exact[2]);
+    model_error += transform_error(m.predict(q), truth).translation;
+    observation_error += transform_error(relative_transform(*seen[1], *seen[2]), truth).translation;
+  }
+  EXPECT_LT(model_error, 0.6 * observation_error);
+}
+
+TEST(LocalModel, TheWrongActionOrNoActionIsNotValid) {
+  const auto chain = noisy_chain();
+  Rng rng(2);
+  LocalModel wrong(1, 2, {0}, 2, noisy_config()), rigid(1, 2, {}, 2, noisy_config());
+  LocalModel right(0, 2, {0, 1}, 2, noisy_config());
+  for (int t = 0; t < 60; ++t) {
+    const Vector q = rng.uniform_vector(2, -1.2, 1.2);
+    const auto obs = chain.observe(q, rng);
+    wrong.add(q, relative_transform(*obs[1], *obs[2]));
+    rigid.add(q, relative_transform(*obs[1], *obs[2]));
+    right.add(q, relative_transform(*obs[0], *obs[2]));
+  }
+  EXPECT_FALSE(wrong.valid());
+  EXPECT_FALSE(rigid.valid());
+  EXPECT_FALSE(wrong.established());
+  EXPECT_TRUE(right.valid()) << right.test_error().translation;
+  EXPECT_EQ(right.complexity(), 2);
+}
+
+TEST(LocalModel, AFlippedTagIsAnOutlierAndChangesNothing) {
+  auto chain = noisy_chain();
+  Rng rng(3);
+  LocalModel m(1, 2, {1}, 2, noisy_config());
+  feed(m, chain, rng, 60);
+  ASSERT_TRUE(m.valid());
+  const Vector probe = Vector::Constant(2, 0.3);
+  const Pose before = m.predict(probe);
+  chain.flipped = 1.0;
+  EXPECT_EQ(feed(m, chain, rng, 1), 1);
+  EXPECT_TRUE(m.valid());
+  const Pose after = m.predict(probe);
+  EXPECT_EQ(before.position, after.position);  // the outlier was not learnt
+  EXPECT_EQ(before.rotation, after.rotation);
+  // Flips in 10 % of the samples leave it valid.
+  chain.flipped = 0.1;
+  const int outliers = feed(m, chain, rng, 100);
+  EXPECT_GT(outliers, 3);
+  EXPECT_TRUE(m.valid());
+}
+
+TEST(LocalModel, FreezesWhenTheJointBlocksAndIsValidAgainWhenReleased) {
+  auto chain = noisy_chain();
+  Rng rng(4);
+  LocalModel m(1, 2, {1}, 2, noisy_config());
+  feed(m, chain, rng, 60);
+  ASSERT_TRUE(m.valid());
+  chain.block(1, 0.5);
+  for (int t = 0; t < 15 && m.valid(); ++t) feed(m, chain, rng, 1);
+  ASSERT_FALSE(m.valid());
+  const Pose frozen = m.predict(Vector::Constant(2, -0.4));
+  feed(m, chain, rng, 15);
+  EXPECT_FALSE(m.valid());
+  EXPECT_EQ(m.predict(Vector::Constant(2, -0.4)).position, frozen.position);  // not retrained
+  chain.release(1);
+  feed(m, chain, rng, 15);
+  EXPECT_TRUE(m.valid());
+}
+
+TEST(LocalModel, ChecksItsArguments) {
+  const LocalModelConfig c = noisy_config();
+  EXPECT_THROW(LocalModel(1, 1, {}, 2, c), std::invalid_argument);
+  EXPECT_THROW(LocalModel(-1, 1, {}, 2, c), std::invalid_argument);
+  EXPECT_THROW(LocalModel(0, 1, {2}, 2, c), std::invalid_argument);
+  EXPECT_THROW(LocalModel(0, 1, {1, 1}, 2, c), std::invalid_argument);
+  LocalModelConfig bad = c;
+  bad.min_test = 16;
+  try {
+    LocalModel(0, 1, {}, 2, bad);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_test"), std::string::npos);
+  }
+  LocalModel m(0, 1, {1, 0}, 2, c);
+  EXPECT_EQ(m.actions(), (std::vector<int>{0, 1}));
+  EXPECT_THROW(m.add(Vector::Zero(3), Pose{}), std::invalid_argument);
+  EXPECT_THROW(m.add(Vector::Constant(2, std::nan("")), Pose{}), std::invalid_argument);
+  Pose p;
+  p.rotation *= 2;
+  EXPECT_THROW(m.add(Vector::Zero(2), p), std::invalid_argument);
+  EXPECT_FALSE(m.trained());  // nothing was learnt from the rejected calls
+}
+
+}  // namespace
+}  // namespace myoctl::bodyscheme

@@ -10,9 +10,12 @@
 
 #include <memory>
 #include <mutex>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#include "myoctl/vision/pose.h"
 
 namespace myoctl::bindings {
 
@@ -24,6 +27,12 @@ void bind_gp(py::module_& m);      // myoctl._core.gp
 void bind_control(py::module_& m);  // myoctl._core.control
 void bind_reservoir(py::module_& m);  // myoctl._core.reservoir
 void bind_vision(py::module_& m);  // myoctl._core.vision
+void bind_bodyscheme(py::module_& m);  // myoctl._core.bodyscheme
+
+// A pose argument (vision.cpp): a vision.Pose, a dict with "rotation" (3, 3)
+// and "position" (3,), or a tuple (rotation, position); anything else, or a
+// rotation that is not one, is a ValueError naming `name`.
+vision::Pose pose_arg(const py::handle& obj, const std::string& name);
 
 // ---------------------------------------------------------------------------
 // Errors at the boundary. std::invalid_argument -> ValueError, FormatError ->

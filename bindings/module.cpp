@@ -15,4 +15,6 @@ PYBIND11_MODULE(_core, m) {
   bind_reservoir(reservoir);
   py::module_ vision = m.def_submodule("vision", "Off-screen rendering and AprilTag marker tracking");
   bind_vision(vision);
+  py::module_ bodyscheme = m.def_submodule("bodyscheme", "Body schemes: local models between markers, structure search");
+  bind_bodyscheme(bodyscheme);
 }

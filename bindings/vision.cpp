@@ -114,8 +114,8 @@ Pose make_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position,
   return p;
 }
 
-// A pose argument: a Pose, a dict with "rotation" (3, 3) and "position" (3,),
-// or a tuple (rotation, position).
+}  // namespace
+
 Pose pose_arg(const py::handle& obj, const std::string& name) {
   if (py::isinstance<Pose>(obj)) return obj.cast<Pose>();
   try {
@@ -133,6 +133,8 @@ Pose pose_arg(const py::handle& obj, const std::string& name) {
   throw std::invalid_argument(name + ": expected a Pose, a dict with 'rotation' (3, 3) and 'position' (3,), "
                                      "or a tuple (rotation, position)");
 }
+
+namespace {
 
 std::map<int, Pose> previous_arg(const py::object& previous) {
   std::map<int, Pose> out;

@@ -27,6 +27,7 @@ from . import gp  # noqa: E402
 from . import control  # noqa: E402
 from . import reservoir  # noqa: E402
 from . import vision  # noqa: E402
+from . import bodyscheme  # noqa: E402
 
 __all__ = [
     "__version__",
@@ -34,6 +35,7 @@ __all__ = [
     "gp",
     "control",
     "vision",
+    "bodyscheme",
     "reservoir",
     "make_regressor",
     "load_regressor",

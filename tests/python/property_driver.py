@@ -372,6 +372,30 @@ def _detections():
 
 
 gp, rs, sim, vis, ctl = _core.gp, _core.reservoir, _core.sim, _core.vision, _core.control
+bs = _core.bodyscheme
+
+
+def _bs_config():
+    c = bs.BodySchemeConfig()
+    c.n_parts, c.n_actions = 3, 2
+    c.local.sigma_translation, c.local.sigma_rotation = 0.005, 0.03
+    return c
+
+
+def _bs_trained():
+    import planar_chain  # noqa: PLC0415  (beside this file)
+    scheme = bs.BodyScheme(_bs_config())
+    rng = np.random.default_rng(0)
+    for _ in range(25):
+        q = rng.uniform(-1.2, 1.2, 2)
+        scheme.observe(q, planar_chain.observe(q, rng))
+    return scheme
+
+
+def _local_trained():
+    scheme = _bs_trained()
+    return scheme.model(scheme.structure()[0].model)
+
 FACTORIES = {
     _core.OnlineRegressor: [lambda n=n: _fitted(_core.make_regressor(n, 2, 1))
                             for n in ("incremental_gp", "local_gp_set", "ssgpr", "bayesian_linear_regression", "pcesn")]
@@ -432,6 +456,14 @@ FACTORIES = {
     vis.PoseCandidate: [lambda: _detections().candidates[0]],
     vis.TagDetection: [_detections],
     vis.TagFamilyLayout: [lambda: vis.tag_family_layout("tag36h11")],
+    bs.LocalModelConfig: [lambda: bs.LocalModelConfig(), lambda: _bs_config().local],
+    bs.BodySchemeConfig: [lambda: bs.BodySchemeConfig(), _bs_config],
+    bs.LocalModel: [lambda: bs.LocalModel(0, 1, [0], 2), _local_trained],
+    bs.BodyScheme: [lambda: bs.BodyScheme(_bs_config()), _bs_trained],
+    bs.ObserveReport: [lambda: bs.BodyScheme(_bs_config()).observe(np.zeros(2), [vis.Pose()] * 3)],
+    bs.StructureEdge: [lambda: _bs_trained().structure()[0]],
+    bs.TestError: [lambda: _local_trained().test_error],
+    bs.TreeEdge: [lambda: bs.TreeEdge(0, 1, 0, 0.5)],
 }
 
 

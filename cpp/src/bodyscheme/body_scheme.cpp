@@ -12,13 +12,14 @@
 namespace myoctl::bodyscheme {
 namespace {
 
-// Every subset of {0..n-1} of size <= k, smallest first, each sorted.
-std::vector<std::vector<int>> subsets_up_to(int n, int k) {
+// The subsets of {0..n-1} of size <= k, smallest first, each sorted; at
+// most `limit` of them (C(n, k) explodes long before the pool would take them).
+std::vector<std::vector<int>> subsets_up_to(int n, int k, int limit) {
   std::vector<std::vector<int>> out{{}};
-  for (int size = 1; size <= k; ++size) {
+  for (int size = 1; size <= k && static_cast<int>(out.size()) < limit; ++size) {
     std::vector<int> idx(size);
     std::iota(idx.begin(), idx.end(), 0);
-    while (true) {
+    while (static_cast<int>(out.size()) < limit) {
       out.push_back(idx);
       int i = size - 1;
       while (i >= 0 && idx[i] == n - size + i) --i;
@@ -38,8 +39,8 @@ int find_root(std::vector<int>& parent, int i) {
 }  // namespace
 
 void BodySchemeConfig::validate() const {
-  check_at_least("n_parts", n_parts, 2);
-  check_at_least("n_actions", n_actions, 1);
+  check_in_range("n_parts", n_parts, 2, kMaxParts);
+  check_in_range("n_actions", n_actions, 1, kMaxActions);
   check_in_range("root", root, 0, n_parts - 1);
   check_in_range("max_complexity", max_complexity, 0, n_actions);
   check_non_negative("complexity_penalty", complexity_penalty);
@@ -76,7 +77,7 @@ int BodyScheme::add_model(int from, int to, std::vector<int> actions) {
 }
 
 void BodyScheme::sample_all() {
-  const auto subsets = subsets_up_to(config_.n_actions, config_.max_complexity);
+  const auto subsets = subsets_up_to(config_.n_actions, config_.max_complexity, config_.max_models);
   for (int i = 0; i < config_.n_parts; ++i) {
     for (int j = i + 1; j < config_.n_parts; ++j) {
       for (const auto& s : subsets) {
@@ -154,9 +155,14 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
   }
   structure_valid_ = false;
   if (++without_tree_ >= config_.patience) {
+    // Models that had a full test window and were never valid have had
+    // their chance; younger ones keep theirs.
     const std::size_t before = pool_.size();
     pool_.erase(std::remove_if(pool_.begin(), pool_.end(),
-                               [&](const Entry& e) { return !e.model->established() && !remembered(e.id); }),
+                               [&](const Entry& e) {
+                                 return !e.model->established() && !remembered(e.id) &&
+                                        e.model->test_error().n >= config_.local.test_window;
+                               }),
                 pool_.end());
     report.models_dropped = static_cast<int>(before - pool_.size());
     report.models_sampled = sample_across_components();
@@ -172,19 +178,27 @@ int BodyScheme::sample_across_components() {
   for (const Entry& e : pool_) {
     if (e.model->valid()) parent[find_root(parent, e.model->from())] = find_root(parent, e.model->to());
   }
-  const auto subsets = subsets_up_to(config_.n_actions, config_.max_complexity);
+  const auto subsets = subsets_up_to(config_.n_actions, config_.max_complexity, config_.max_models);
+  // A pair that still has a young model (never valid, test window not full)
+  // is waiting for it, not for a new one.
+  const auto has_young_model = [&](int i, int j) {
+    return std::any_of(pool_.begin(), pool_.end(), [&](const Entry& e) {
+      return e.model->from() == i && e.model->to() == j && !e.model->established() &&
+             e.model->test_error().n < config_.local.test_window;
+    });
+  };
   int sampled = 0;
   for (int i = 0; i < config_.n_parts; ++i) {
     for (int j = i + 1; j < config_.n_parts; ++j) {
-      if (find_root(parent, i) == find_root(parent, j)) continue;
+      if (find_root(parent, i) == find_root(parent, j) || has_young_model(i, j)) continue;
+      std::vector<std::pair<Vector, Pose>> seen;
+      for (const Sample& r : recent_) {
+        if (r.observed[i] && r.observed[j]) seen.emplace_back(r.a, relative_transform(*r.observed[i], *r.observed[j]));
+      }
       for (const auto& s : subsets) {
         if (static_cast<int>(pool_.size()) >= config_.max_models) return sampled;
-        const int id = add_model(i, j, s);
-        LocalModel& m = *pool_.back().model;
-        for (const Sample& r : recent_) {
-          if (r.observed[i] && r.observed[j]) m.add(r.a, relative_transform(*r.observed[i], *r.observed[j]));
-        }
-        (void)id;
+        add_model(i, j, s);
+        pool_.back().model->seed(seen);
         ++sampled;
       }
     }

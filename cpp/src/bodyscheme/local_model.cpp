@@ -68,6 +68,11 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
     if (static_cast<int>(test_.size()) > config_.test_window) test_.pop_front();
     scored = s;
   }
+  if (established_ && !valid() && recent_inliers_within_threshold()) {
+    // Recall: the body is back in the state this frozen model describes.
+    // The older test errors belong to the other state; keep the recent ones.
+    while (static_cast<int>(test_.size()) > config_.min_test) test_.pop_front();
+  }
   const bool now_valid = valid();
   if (now_valid) established_ = true;
   if (established_ && (!now_valid || (scored && scored->outlier))) return scored;
@@ -75,6 +80,19 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   if (static_cast<int>(train_.size()) > config_.train_window) train_.pop_front();
   refit();
   return scored;
+}
+
+void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples) {
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    check_actions(samples[i].first);
+    check_pose(("samples[" + std::to_string(i) + "]").c_str(), samples[i].second);
+  }
+  if (samples.empty()) return;
+  for (const auto& [a, z] : samples) {
+    train_.push_back({select(a), to_components(z)});
+    if (static_cast<int>(train_.size()) > config_.train_window) train_.pop_front();
+  }
+  refit();
 }
 
 void LocalModel::refit() {
@@ -133,6 +151,18 @@ TestError LocalModel::test_error() const {
     t.rotation /= t.inliers;
   }
   return t;
+}
+
+bool LocalModel::recent_inliers_within_threshold() const {
+  const int k = config_.min_test;
+  if (static_cast<int>(test_.size()) < k) return false;
+  for (auto it = test_.end() - k; it != test_.end(); ++it) {
+    if (it->outlier || it->error.translation >= config_.threshold_translation() ||
+        it->error.rotation >= config_.threshold_rotation()) {
+      return false;
+    }
+  }
+  return true;
 }
 
 bool LocalModel::valid() const {

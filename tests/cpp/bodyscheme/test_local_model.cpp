@@ -116,9 +116,41 @@ TEST(LocalModel, FreezesWhenTheJointBlocksAndIsValidAgainWhenReleased) {
   feed(m, chain, rng, 15);
   EXPECT_FALSE(m.valid());
   EXPECT_EQ(m.predict(Vector::Constant(2, -0.4)).position, frozen.position);  // not retrained
+  // Released: recalled as soon as its last min_test predictions are within
+  // the thresholds, not after its whole test window has flushed.
   chain.release(1);
-  feed(m, chain, rng, 15);
-  EXPECT_TRUE(m.valid());
+  int recalled = -1;
+  for (int t = 0; t < 15 && recalled < 0; ++t) {
+    feed(m, chain, rng, 1);
+    if (m.valid()) recalled = t + 1;
+  }
+  // (min_test samples in a row within the thresholds; noise can cost one or two more)
+  EXPECT_GE(recalled, m.config().min_test);
+  EXPECT_LE(recalled, m.config().min_test + 3);
+  EXPECT_LT(m.test_error().n, 15);  // the failure-era errors were dropped
+}
+
+TEST(LocalModel, SeedTrainsWithoutScoring) {
+  const auto chain = noisy_chain();
+  Rng rng(6);
+  std::vector<std::pair<Vector, Pose>> samples;
+  for (int t = 0; t < 40; ++t) {
+    const Vector q = rng.uniform_vector(2, -1.2, 1.2);
+    const auto obs = chain.observe(q, rng);
+    samples.emplace_back(q, relative_transform(*obs[1], *obs[2]));
+  }
+  LocalModel m(1, 2, {1}, 2, noisy_config());
+  m.seed(samples);
+  EXPECT_EQ(m.n_train(), 30);
+  EXPECT_EQ(m.test_error().n, 0);
+  EXPECT_FALSE(m.valid());
+  feed(m, chain, rng, m.config().min_test);
+  EXPECT_TRUE(m.valid());  // tested on the samples after the seed only
+  auto bad = samples;
+  bad[3].first(0) = std::nan("");
+  LocalModel fresh(1, 2, {1}, 2, noisy_config());
+  EXPECT_THROW(fresh.seed(bad), std::invalid_argument);
+  EXPECT_FALSE(fresh.trained());
 }
 
 TEST(LocalModel, ChecksItsArguments) {

@@ -22,10 +22,13 @@
 //     seen before is explained at once by a frozen model of that state;
 //   - after `patience` samples in a row without a valid spanning tree (the
 //     paper's |D_test| = 15), new local models are sampled: for every pair
-//     of parts across the components the valid models leave apart, one per
+//     of parts across the components the valid models leave apart (and
+//     without a young model still filling its first test window), one per
 //     subset of at most max_complexity actions, trained on the samples of
-//     those `patience` steps. Models that were never valid and belong to no
-//     remembered structure are dropped first.
+//     those `patience` steps (LocalModel::seed) and tested on the samples
+//     that follow, so a new model can be valid min_test samples later.
+//     Models that had a full test window without ever being valid and
+//     belong to no remembered structure are dropped first.
 // Learning from scratch samples every pair of parts at every complexity up to
 // max_complexity at construction; start_empty = true leaves the pool empty
 // for an engineered start (add_model, then train with observe).
@@ -50,8 +53,10 @@
 namespace myoctl::bodyscheme {
 
 struct BodySchemeConfig {
-  int n_parts = 2;                   // body parts = markers (>= 2)
-  int n_actions = 1;                 // action signals (>= 1)
+  static constexpr int kMaxParts = 1024;
+  static constexpr int kMaxActions = 1024;
+  int n_parts = 2;                   // body parts = markers, 2..kMaxParts
+  int n_actions = 1;                 // action signals, 1..kMaxActions
   int root = 0;                      // the part predictions are relative to
   int max_complexity = 1;            // most actions one local model depends on, 0..n_actions
   double complexity_penalty = 2.5;   // per action dependency, in cost units (>= 0); above 2 (a

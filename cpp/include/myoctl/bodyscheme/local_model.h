@@ -30,7 +30,10 @@
 // window, the mean translational error of its inliers < 3 σ_trans, the mean
 // rotational error < 3 σ_rot, and at least min_inlier_fraction of them
 // inliers (so a body change whose errors are all outliers is invalid too).
-// A model is established once it has been valid.
+// A model is established once it has been valid. A frozen model is recalled
+// (valid again at once) when each of its last min_test samples is predicted
+// within the thresholds: its older test errors, from the other body state,
+// are then dropped from the window.
 //
 // Cost: add() refits two GPs of at most train_window points, O(W³) and
 // allocating; predict() is O(W |A|) and allocates its result.
@@ -41,6 +44,7 @@
 
 #include <deque>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "myoctl/bodyscheme/rigid_transform.h"
@@ -96,6 +100,11 @@ class LocalModel {
   // scored, then learnt as described above. Returns its error if the model
   // could predict it (it had trained before), else nullopt.
   std::optional<SampleError> add(const VectorRef& a, const Pose& z);
+  // Trains on samples without scoring them (a newly sampled model's start
+  // from the recent samples; its test window fills from later samples):
+  // the training window takes the last train_window of them, one refit.
+  // Same checks as add(); nothing changes if one fails.
+  void seed(const std::vector<std::pair<Vector, Pose>>& samples);
 
   bool trained() const { return !train_.empty(); }
   bool valid() const;
@@ -121,6 +130,7 @@ class LocalModel {
   };
   Vector select(const VectorRef& a) const;
   void check_actions(const VectorRef& a) const;
+  bool recent_inliers_within_threshold() const;
   void refit();
 
   int from_, to_;

@@ -1,0 +1,1 @@
+list(APPEND MYOCTL_BINDING_SOURCES bodyscheme.cpp)

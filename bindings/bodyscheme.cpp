@@ -265,6 +265,7 @@ Actions bringing `part`'s origin to `target` (root frame, m) through the
 learned model (Eq. 10, damped Gauss-Newton descent within [lower, upper]):
 {'actions', 'predicted_error' (m), 'iterations'}.)doc")
       .def_property_readonly("n_models", locked(&BodyScheme::n_models))
+      .def("model_ids", locked(&BodyScheme::model_ids), "Ids of the pool's models, oldest first (gaps where dropped).")
       .def_property_readonly("has_structure", locked(&BodyScheme::has_structure))
       .def_property_readonly("structure_valid", locked(&BodyScheme::structure_valid))
       .def_property_readonly("samples_without_tree", locked(&BodyScheme::samples_without_tree))

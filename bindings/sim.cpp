@@ -9,6 +9,7 @@
 
 #include "bindings.h"
 #include "myoctl/core/errors.h"
+#include "myoctl/sim/configuration_check.h"
 #include "myoctl/sim/model_files.h"
 #include "myoctl/sim/mujoco_handles.h"
 #include "myoctl/sim/pam.h"
@@ -348,6 +349,33 @@ quat : ndarray, shape (4,)
                           "PlantDescription: what the plant read from its model (read-only; keeps the plant alive)");
 }
 
+void bind_configuration_check(py::module_& m) {
+  py::class_<ConfigurationReport>(m, "ConfigurationReport", "What ConfigurationCheck.check found (a copy).")
+      .def_readonly("contacts", &ConfigurationReport::contacts, "list of (geom, geom) name pairs in contact")
+      .def_readonly("marker_positions", &ConfigurationReport::marker_positions, "(n_markers, 3) world, m")
+      .def_readonly("marker_orientations", &ConfigurationReport::marker_orientations, "(n_markers, 4) (w, x, y, z)")
+      .def_property_readonly("collides", &ConfigurationReport::collides, "any contact not present at home");
+  py::class_<ConfigurationCheck>(m, "ConfigurationCheck", R"doc(
+The robot's nominal model at a joint configuration, without touching the
+plant: (self-)collisions and marker poses there (configuration_check.h), the
+check motor babbling makes before it sends an action. Every geom may
+collide; pairs MuJoCo filters (parent-child, welded to the world) and pairs
+touching at home are not reported. Faults of the plant are not known to it.
+
+Notes
+-----
+Threading: not thread-safe; calls on one object are serialised by its lock.
+)doc")
+      .def(py::init([](const Plant& plant) {
+             ObjectLock<Gil::kKeep> lock(plant);
+             return std::make_unique<ConfigurationCheck>(plant);
+           }),
+           py::arg("plant"))
+      .def("check", locked(&ConfigurationCheck::check), py::arg("joint_positions"),
+           "A ConfigurationReport at joint_positions ((n_joints,), rad, within the joints' ranges).")
+      .def_property_readonly("n_joints", &ConfigurationCheck::n_joints);
+}
+
 }  // namespace
 
 void bind_sim(py::module_& m) {
@@ -360,6 +388,7 @@ void bind_sim(py::module_& m) {
   bind_ground_truth(m);
   bind_plant_description(m);
   bind_plant(m);
+  bind_configuration_check(m);
 }
 
 }  // namespace myoctl::bindings

@@ -1,6 +1,7 @@
 # libmyoctl: one shared library, one source list per area (no globbing).
 set(MYOCTL_SIM_SOURCES
   src/sim/command_delay.cpp
+  src/sim/configuration_check.cpp
   src/sim/custom_fields.cpp
   src/sim/faults.cpp
   src/sim/model_files.cpp

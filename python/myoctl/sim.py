@@ -6,9 +6,13 @@ returns an ``Observation`` (noisy, quantised sensors), ``ground_truth()`` the
 exact state; ``Plant.description`` (a ``PlantDescription``) what it read from
 its model, read-only. Actuation models: Hill muscles (MuJoCo), McKibben PAMs
 (``pam_static_force`` and pressure dynamics in C++), position servos, torque
-motors; every command passes a dead time.
+motors; every command passes a dead time. ``ConfigurationCheck(plant)``
+poses a copy of the nominal model at a joint configuration (collisions,
+marker poses) without touching the plant.
 """
 from ._core.sim import (  # noqa: F401
+    ConfigurationCheck,
+    ConfigurationReport,
     DynamicsSample,
     GroundTruth,
     Marker,
@@ -27,6 +31,8 @@ from ._core.sim import (  # noqa: F401
 )
 
 __all__ = [
+    "ConfigurationCheck",
+    "ConfigurationReport",
     "DynamicsSample",
     "GroundTruth",
     "Marker",

@@ -130,5 +130,5 @@ def test_threads_on_one_scheme_are_serialised():
         return scheme.n_models
 
     in_threads(4, run)
-    assert all(scheme.model(i).n_train == 30 for i in range(scheme.n_models))
+    assert all(scheme.model(i).n_train == 30 for i in scheme.model_ids())
     assert scheme.has_structure

@@ -88,6 +88,12 @@ void BodyScheme::sample_all() {
   }
 }
 
+std::vector<int> BodyScheme::model_ids() const {
+  std::vector<int> ids;
+  for (const Entry& e : pool_) ids.push_back(e.id);
+  return ids;
+}
+
 const LocalModel* BodyScheme::find(int id) const {
   for (const Entry& e : pool_) {
     if (e.id == id) return e.model.get();
@@ -154,7 +160,9 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
     return report;
   }
   structure_valid_ = false;
-  if (++without_tree_ >= config_.patience) {
+  // Sampling is adaptation to a changed body: before the first structure
+  // the initial pool keeps learning.
+  if (!tree_.empty() && ++without_tree_ >= config_.patience) {
     // Models that had a full test window and were never valid have had
     // their chance; younger ones keep theirs.
     const std::size_t before = pool_.size();

@@ -6,6 +6,7 @@
 
 #include "myoctl/core/errors.h"
 #include "myoctl/sim/model_files.h"
+#include "myoctl/sim/mujoco_frames.h"
 
 namespace myoctl::sim {
 namespace {
@@ -13,14 +14,6 @@ namespace {
 std::string name_of(const mjModel& m, int type, int id) {
   const char* n = mj_id2name(&m, type, id);
   return n ? std::string(n) : std::string();
-}
-
-// The site's orientation as a unit quaternion with w >= 0.
-void site_quaternion(const mjData& d, int site, double q[4]) {
-  mju_mat2Quat(q, d.site_xmat + 9 * site);
-  if (q[0] < 0) {
-    for (int k = 0; k < 4; ++k) q[k] = -q[k];
-  }
 }
 
 // Sum of the warnings that mean the simulation is no longer trustworthy.

@@ -1,5 +1,6 @@
 # GoogleTest sources of the sim area, relative to tests/.
 list(APPEND MYOCTL_CPP_TESTS
+  cpp/sim/test_configuration_check.cpp
   cpp/sim/test_faults.cpp
   cpp/sim/test_model_files.cpp
   cpp/sim/test_models.cpp

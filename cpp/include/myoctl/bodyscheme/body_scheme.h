@@ -20,8 +20,10 @@
 //   - every spanning tree found is remembered (the `memory` most recent
 //     distinct ones), with the models it uses: a body that returns to a state
 //     seen before is explained at once by a frozen model of that state;
-//   - after `patience` samples in a row without a valid spanning tree (the
-//     paper's |D_test| = 15), new local models are sampled: for every pair
+//   - once a structure has been found, after `patience` samples in a row
+//     without a valid spanning tree (the paper's |D_test| = 15), new local
+//     models are sampled (before the first structure the initial pool just
+//     keeps learning): for every pair
 //     of parts across the components the valid models leave apart (and
 //     without a young model still filling its first test window), one per
 //     subset of at most max_complexity actions, trained on the samples of
@@ -103,6 +105,9 @@ class BodyScheme {
   int add_model(int from, int to, std::vector<int> actions);
 
   int n_models() const { return static_cast<int>(pool_.size()); }
+  // The ids of the pool's models, oldest first (ids are never reused, so a
+  // dropped model leaves a gap).
+  std::vector<int> model_ids() const;
   const LocalModel& model(int id) const;
   // The tree in use: the last valid spanning tree found (empty before any).
   std::vector<StructureEdge> structure() const;

@@ -7,6 +7,7 @@
 // a C-contiguous array first; any other dtype or shape is a ValueError.
 // Everything returned is a new array (a copy). The GIL is released around
 // rendering and detection.
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <pybind11/eigen.h>
 
@@ -16,6 +17,7 @@
 
 #include "bindings.h"
 #include "myoctl/core/errors.h"
+#include "myoctl/sim/configuration_check.h"
 #include "myoctl/sim/plant.h"
 #include "myoctl/vision/apriltag_tracker.h"
 #include "myoctl/vision/marker_observer.h"
@@ -23,6 +25,7 @@
 #include "myoctl/vision/pose.h"
 #include "myoctl/vision/tag_family.h"
 #include "myoctl/vision/tag_texture.h"
+#include "myoctl/vision/visibility.h"
 
 namespace myoctl::bindings {
 
@@ -982,6 +985,41 @@ the plant's lock, so the plant is not stepped while it is rendered.
             return d;
           },
           "Exact world poses of every marker now (dict name -> {'position', 'rotation'}).")
+      .def(
+          "predict_views",
+          [](const MarkerObserver& o, const py::object& poses, double margin, double min_depth, double max_angle) {
+            std::vector<Pose> world;
+            if (py::isinstance<sim::ConfigurationReport>(poses)) {
+              const auto& r = poses.cast<const sim::ConfigurationReport&>();
+              for (Index i = 0; i < r.marker_positions.rows(); ++i) {
+                const Eigen::Quaterniond q(r.marker_orientations(i, 0), r.marker_orientations(i, 1),
+                                           r.marker_orientations(i, 2), r.marker_orientations(i, 3));
+                Pose p;
+                p.rotation = q.normalized().toRotationMatrix();
+                p.position = r.marker_positions.row(i).transpose();
+                world.push_back(p);
+              }
+            } else if (py::isinstance<py::sequence>(poses) && !py::isinstance<py::str>(poses)) {
+              const py::sequence seq = py::reinterpret_borrow<py::sequence>(poses);
+              for (std::size_t i = 0; i < seq.size(); ++i) world.push_back(pose_arg(seq[i], "poses[" + std::to_string(i) + "]"));
+            } else {
+              throw std::invalid_argument("poses: expected a sim.ConfigurationReport or a sequence of poses");
+            }
+            VisibilityConfig config;
+            config.margin = margin;
+            config.min_depth = min_depth;
+            config.max_angle = max_angle;
+            ObjectLock lock(o.plant());
+            return o.predict_views(world, config);
+          },
+          py::arg("poses"), py::arg("margin") = VisibilityConfig{}.margin,
+          py::arg("min_depth") = VisibilityConfig{}.min_depth, py::arg("max_angle") = VisibilityConfig{}.max_angle,
+          R"doc(
+Where the camera would see the markers at `poses` (a sim.ConfigurationReport,
+or one world pose per marker in `markers` order): a list of MarkerView. A
+marker is visible when it projects inside the image with `margin` px to
+spare, at least `min_depth` m in front, and its tag faces the camera within
+`max_angle` rad. Occlusion is not modelled. No rendering.)doc")
       .def_property_readonly("markers", &MarkerObserver::markers)
       .def_property_readonly("camera", &MarkerObserver::camera, "camera id")
       .def_property_readonly("renderer", &MarkerObserver::renderer, py::return_value_policy::reference_internal)
@@ -993,6 +1031,12 @@ the plant's lock, so the plant is not stepped while it is rendered.
 
 void bind_vision(py::module_& m) {
   bind_pose(m);
+  py::class_<MarkerView>(m, "MarkerView", "Where a camera would see a marker (visibility.h).")
+      .def_readonly("u", &MarkerView::u, "px, column")
+      .def_readonly("v", &MarkerView::v, "px, row")
+      .def_readonly("depth", &MarkerView::depth, "m along the optical axis")
+      .def_readonly("angle", &MarkerView::angle, "rad between the tag normal and the direction to the camera")
+      .def_readonly("visible", &MarkerView::visible);
   bind_tag_families(m);
   bind_tag_textures(m);
   bind_render_config(m);

@@ -452,6 +452,7 @@ FACTORIES = {
     vis.MarkerObserverConfig: [lambda: vis.MarkerObserverConfig(), lambda: _observer().settings],
     vis.MarkerFrame: [lambda: _observer().observe()],
     vis.MarkerObserver: [_observer],
+    vis.MarkerView: [lambda: _observer().predict_views(sim.ConfigurationCheck(plant(CAMERA_MODEL)).check(np.zeros(6)))[0]],
     vis.MarkerSpec: [lambda: vis.tagged_markers(plant(CAMERA_MODEL))[0]],
     vis.OffscreenRenderer: [_renderer],
     vis.Pose: [lambda: vis.Pose(), lambda: _detections().pose],

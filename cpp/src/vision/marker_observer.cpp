@@ -122,6 +122,17 @@ std::map<std::string, Pose> MarkerObserver::ground_truth() const {
   return truth;
 }
 
+std::vector<MarkerView> MarkerObserver::predict_views(const std::vector<Pose>& poses,
+                                                      const VisibilityConfig& config) const {
+  check_size("poses", static_cast<Index>(poses.size()), static_cast<Index>(markers_.size()));
+  const Pose camera = renderer_->camera_pose(camera_);
+  std::vector<MarkerView> views;
+  for (const Pose& p : poses) {
+    views.push_back(predict_view(camera, tracker_->camera_matrix(), renderer_->width(), renderer_->height(), p, config));
+  }
+  return views;
+}
+
 MarkerFrame MarkerObserver::observe() {
   MarkerFrame frame;
   frame.time = plant_.data().time;

@@ -11,4 +11,5 @@ set(MYOCTL_VISION_SOURCES
   src/vision/pose.cpp
   src/vision/tag_family.cpp
   src/vision/tag_texture.cpp
+  src/vision/visibility.cpp
 )

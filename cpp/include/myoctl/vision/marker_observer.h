@@ -26,6 +26,7 @@
 #include "myoctl/sim/plant.h"
 #include "myoctl/vision/apriltag_tracker.h"
 #include "myoctl/vision/offscreen_renderer.h"
+#include "myoctl/vision/visibility.h"
 
 namespace myoctl::vision {
 
@@ -87,6 +88,10 @@ class MarkerObserver {
   MarkerFrame observe();
   // The exact poses of every marker now (no rendering).
   std::map<std::string, Pose> ground_truth() const;
+  // Where this camera would see the markers if they were at `poses` (world,
+  // one per marker in markers() order; e.g. from sim::ConfigurationCheck):
+  // visibility.h, with the camera where it is now. No rendering.
+  std::vector<MarkerView> predict_views(const std::vector<Pose>& poses, const VisibilityConfig& config = {}) const;
 
   // The plant observed (not owned).
   const sim::Plant& plant() const { return plant_; }

@@ -8,7 +8,7 @@ from myoctl import sim
 from threads_util import in_threads  # noqa: E402  (tests/python is on sys.path under pytest)
 
 MODELS = ["arm2_muscle4", "arm6_muscle12", "arm7_pam17", "pam_pair", "arm4_pam8",
-          "manipulator6_markers", "arm4_reach", "arm7_torque"]
+          "manipulator6_markers", "arm2_markers", "arm4_reach", "arm7_torque"]
 
 
 def random_command(plant, rng):

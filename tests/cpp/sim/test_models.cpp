@@ -9,14 +9,15 @@
 #include <sstream>
 
 #include "myoctl/core/rng.h"
+#include "myoctl/sim/configuration_check.h"
 #include "myoctl/sim/model_files.h"
 #include "myoctl/sim/plant.h"
 
 namespace myoctl::sim {
 namespace {
 
-const char* const kModels[] = {"arm2_muscle4", "arm6_muscle12",        "arm7_pam17", "pam_pair",
-                               "arm4_pam8",    "manipulator6_markers", "arm4_reach", "arm7_torque"};
+const char* const kModels[] = {"arm2_muscle4", "arm6_muscle12",        "arm7_pam17", "pam_pair",    "arm4_pam8",
+                               "manipulator6_markers", "arm2_markers", "arm4_reach", "arm7_torque"};
 
 Vector random_command(const Plant& p, Rng& rng) {
   Vector u(p.n_commands());
@@ -50,7 +51,7 @@ std::string read_file(const std::string& path) {
 
 class ModelTest : public ::testing::TestWithParam<const char*> {};
 
-TEST(Models, AllEightAreBundled) {
+TEST(Models, AllNineAreBundled) {
   const auto names = Plant::models();
   for (const char* m : kModels) EXPECT_NE(std::find(names.begin(), names.end(), m), names.end()) << m;
 }
@@ -187,6 +188,32 @@ TEST(Models, ManipulatorShowsItsSevenTagsToTheFixedCamera) {
     EXPECT_LT(v.v, 460);
     EXPECT_NEAR(v.depth, 2.0, 0.2) << mk.name;
     EXPECT_LT(v.angle_deg, 25.0) << mk.name << " turns away from the camera at home";
+  }
+}
+
+TEST(Models, Arm2MarkersShowsItsThreeTagsToTheFixedCameraAtEverySafePosture) {
+  Plant p("arm2_markers");
+  ConfigurationCheck check(p);
+  ASSERT_EQ(p.markers().size(), 3u);
+  Rng rng(3);
+  int postures = 0;
+  while (postures < 20) {
+    Vector q(2);
+    q << rng.uniform(-1.6, 1.6), rng.uniform(-2.3, 2.3);
+    if (check.check(q).collides()) continue;  // in the floor
+    ++postures;
+    p.set_joint_positions(q);
+    for (int id = 0; id < 3; ++id) {
+      const Marker& mk = p.markers()[static_cast<std::size_t>(id)];
+      EXPECT_EQ(mk.tag_id, id);
+      const View v = view(p, "scene_camera", mk, 640, 480);
+      EXPECT_NEAR(v.depth, 2.0, 0.2) << mk.name;
+      EXPECT_LT(v.angle_deg, 25.0) << mk.name;  // pitch joints keep the tags facing the camera
+      EXPECT_GT(v.u, 0);
+      EXPECT_LT(v.u, 640);
+      EXPECT_GT(v.v, 0);
+      EXPECT_LT(v.v, 480);
+    }
   }
 }
 

@@ -240,6 +240,8 @@ Threading: not thread-safe; calls on one object are serialised by its lock
            }, py::arg("a"), py::arg("observed"), "Learn one sample; an ObserveReport.")
       .def("add_model", locked(&BodyScheme::add_model), py::arg("from_part"), py::arg("to_part"), py::arg("actions"),
            "Add a local model (an engineered start); its id.")
+      .def("set_structure", locked(&BodyScheme::set_structure), py::arg("ids"),
+           "Use (and remember) the models `ids` as the structure: an engineered start. They must span every part.")
       .def("model", [](const BodyScheme& self, int id) {
              ObjectLock<> lock(self);
              return LocalModel(self.model(id));

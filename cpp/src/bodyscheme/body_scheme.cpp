@@ -214,6 +214,28 @@ int BodyScheme::sample_across_components() {
   return sampled;
 }
 
+void BodyScheme::set_structure(const std::vector<int>& ids) {
+  std::vector<TreeEdge> edges;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const LocalModel* m = find(ids[k]);
+    if (m == nullptr) throw_argument_error("ids[" + std::to_string(k) + "]", "no local model " + std::to_string(ids[k]));
+    edges.push_back({m->from(), m->to(), 0, 0.0});
+  }
+  const auto tree = minimum_spanning_tree(config_.n_parts, edges, 0.0);
+  if (!tree || tree->size() != ids.size()) {
+    throw_argument_error("ids", "the models do not form a spanning tree of the " + std::to_string(config_.n_parts) +
+                                    " parts");
+  }
+  std::vector<int> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  tree_ = sorted;
+  structure_valid_ = std::all_of(ids.begin(), ids.end(), [&](int id) { return find(id)->valid(); });
+  const auto it = std::find(memory_.begin(), memory_.end(), sorted);
+  if (it != memory_.end()) memory_.erase(it);
+  memory_.push_front(sorted);
+  if (static_cast<int>(memory_.size()) > config_.memory) memory_.pop_back();
+}
+
 std::vector<StructureEdge> BodyScheme::structure() const {
   std::vector<StructureEdge> out;
   for (int id : tree_) {

@@ -151,6 +151,28 @@ TEST(BodyScheme, DetectsABlockedJointRecoversAndReturnsAfterTheRepair) {
   EXPECT_EQ(sampled, 0);
 }
 
+TEST(BodyScheme, AnEngineeredStructurePredictsBeforeItIsValid) {
+  const auto chain = noisy_chain(2);
+  BodySchemeConfig c = config_for(chain);
+  c.start_empty = true;
+  BodyScheme scheme(c);
+  EXPECT_EQ(scheme.n_models(), 0);
+  const int a = scheme.add_model(0, 1, {0}), b = scheme.add_model(2, 1, {1});  // stored from part 1 to 2 either way
+  EXPECT_THROW(scheme.set_structure({a}), std::invalid_argument);       // does not span
+  EXPECT_THROW(scheme.set_structure({a, a}), std::invalid_argument);    // not a tree
+  EXPECT_THROW(scheme.set_structure({a, 99}), std::invalid_argument);   // no such model
+  scheme.set_structure({a, b});
+  EXPECT_FALSE(scheme.structure_valid());
+  Rng rng(13);
+  babble(scheme, chain, rng, 3);  // three samples: no model is valid yet (min_test 5)
+  EXPECT_FALSE(scheme.model(a).valid());
+  const Vector q = Vector::Constant(2, 0.1);
+  const auto exact = chain.poses(q);
+  const double error = (scheme.predict(q)[2].position - relative_transform(exact[0], exact[2]).position).norm();
+  EXPECT_LT(error, 0.2);  // a rough prediction from 3 samples, through the given tree
+  EXPECT_EQ(scheme.n_remembered(), 1);
+}
+
 TEST(BodyScheme, ChecksItsArguments) {
   BodySchemeConfig c;
   c.n_parts = 3;

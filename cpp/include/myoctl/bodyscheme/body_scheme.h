@@ -104,6 +104,12 @@ class BodyScheme {
   // structures, tests); returns its id. Same checks as LocalModel.
   int add_model(int from, int to, std::vector<int> actions);
 
+  // An engineered structure: the models `ids` (in the pool, spanning every
+  // part as a tree) become the structure in use and are remembered, whether
+  // or not they are valid yet. Throws std::invalid_argument naming the
+  // first bad id, or if they are not a spanning tree.
+  void set_structure(const std::vector<int>& ids);
+
   int n_models() const { return static_cast<int>(pool_.size()); }
   // The ids of the pool's models, oldest first (ids are never reused, so a
   // dropped model leaves a gap).

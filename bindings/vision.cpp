@@ -267,6 +267,18 @@ frames have x to the tag's right edge, y to its top edge, z out of its face.
                              "(3, 3) rotation (a copy)")
       .def_property_readonly("position", [](const Pose& p) { return Eigen::Vector3d(p.position); },
                              "(3,) position in metres (a copy)")
+      .def_static(
+          "from_quaternion",
+          [](const Eigen::Vector4d& quaternion, const Eigen::Vector3d& position) {
+            const double n = quaternion.norm();
+            if (!quaternion.allFinite() || !(n > 0.5 && n < 2.0)) {
+              throw std::invalid_argument("quaternion: expected a finite (w, x, y, z) of norm about 1");
+            }
+            const Eigen::Quaterniond q(quaternion[0] / n, quaternion[1] / n, quaternion[2] / n, quaternion[3] / n);
+            return make_pose(q.toRotationMatrix(), position, "pose");
+          },
+          py::arg("quaternion"), py::arg("position"),
+          "A Pose from a unit quaternion (w, x, y, z), MuJoCo's order (normalised here), and a position.")
       .def("inverse", &Pose::inverse, "The pose of A in B.")
       .def("apply", [](const Pose& p, const Eigen::Vector3d& x) { return Eigen::Vector3d(p.apply(x)); }, py::arg("point"),
            "A point (3,) given in B, expressed in A.")

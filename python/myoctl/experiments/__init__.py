@@ -8,14 +8,13 @@ framework refuses to run it rather than pretending.
 from __future__ import annotations
 
 from .base import Claim, Experiment, Flag
-from . import muscle_sweep, pam_vrc, tracking
+from . import body_scheme, muscle_sweep, pam_vrc, tracking
 
 EXPERIMENTS: tuple[Experiment, ...] = (
     muscle_sweep.EXPERIMENT,
     tracking.EXPERIMENT,
     pam_vrc.EXPERIMENT,
-    Experiment("body_scheme", "Sturm et al.: body-scheme learning from visual markers, failure detection and "
-                              "recovery", pending="not yet: issue 16"),
+    body_scheme.EXPERIMENT,
     Experiment("inverse_dynamics", "Polydoros et al.: PC-ESN inverse dynamics vs LWPR/LGP/SSGPR, adaptation to "
                                    "payload changes", pending="not yet: issue 17"),
     Experiment("ds_reaching", "Hersch et al.: GMM/GMR dynamical-system modulation, reaching success from new "

@@ -1,0 +1,71 @@
+"""The paper's claims (Sturm et al.) as data, set beside ours by the report."""
+from __future__ import annotations
+
+from ..base import Claim
+from .config import NOISE_LEVELS
+
+# Table I: recovery time (samples) after the failure / the repair / the same
+# failure again, mean ± std over 20 runs each.
+PAPER_TABLE_I = {
+    "block_joint": {"recovery_after_failure": (16.50, 1.20), "recovery_after_repair": (0.45, 0.8),
+                    "recovery_after_failure_again": (0.65, 1.15)},
+    "deform_link": {"recovery_after_failure": (20.20, 1.96), "recovery_after_repair": (11.10, 0.83),
+                    "recovery_after_failure_again": (12.10, 1.64)},
+}
+PAPER_VISIBILITY = 0.868
+PAPER_FIG7_SAMPLES = 7  # "after 7 samples" (caption); "about 15" in the text
+
+_NOISE = {"vision": "at the vision core's own noise", "paper": "with noise injected at the paper's level"}
+_RECOVERY_NOTE = ("samples from the event until the end effector (relative to the base marker, predicted through "
+                  "the structure in use before the sample is learnt) is within the thresholds on 3 samples in a "
+                  "row; thresholds 3 sigma of the base-to-end-effector noise measured in calibration (our choice: "
+                  "the paper does not define its recovery time); the claim holds if our mean is within the "
+                  "paper's mean + 2 sd")
+_FIG7_NOTE = ("the true chain's local models learnt from n samples (the structure given, as for the paper's "
+              "robot with known ground truth); mean end-effector position error over 30 held-out configurations "
+              "against the exact pose; the marker noise is the observed end effector's error")
+_CONTROL_NOTE = ("mean exact end-effector error, relative to the base marker, after reaching 5 targets through "
+                 "the model learnt from 20 samples, over the perception noise; 'about' read as within 1.5x")
+
+_EVENTS = (("recovery_after_failure", "after the failure"), ("recovery_after_repair", "after the repair"),
+           ("recovery_after_failure_again", "after the same failure again"))
+_FAULT_NAMES = {"block_joint": "blocked joint", "deform_link": "deformed limb"}
+
+
+def _table_claims() -> tuple:
+    out = []
+    for fault, rows in PAPER_TABLE_I.items():
+        for metric, label in _EVENTS:
+            mean, sd = rows[metric]
+            for noise in NOISE_LEVELS:
+                out.append(Claim(
+                    f"{fault}_{metric}_{noise}",
+                    f"Table I, {_FAULT_NAMES[fault]}: recovery {label} ({_NOISE[noise]})",
+                    f"{mean:.2f} ± {sd:.2f} samples", metric, "<=", mean + 2 * sd,
+                    where={"scenario.kind": "failure", "scenario.fault": fault, "vision.noise": noise},
+                    protocol=_RECOVERY_NOTE, unit="samples"))
+        for noise in NOISE_LEVELS:
+            out.append(Claim(f"{fault}_full_recovery_{noise}",
+                             f"Table I, {_FAULT_NAMES[fault]}: full recovery in every run ({_NOISE[noise]})",
+                             "20 of 20 runs", "full_recovery", ">=", 1.0,
+                             where={"scenario.kind": "failure", "scenario.fault": fault, "vision.noise": noise},
+                             protocol="mean over the runs of 1 (all three recoveries happened) or 0"))
+    return tuple(out)
+
+
+CLAIMS = (
+    _table_claims()
+    + tuple(Claim(f"fig7_prediction_{noise}",
+                  f"Fig. 7: the prediction beats the marker noise after {PAPER_FIG7_SAMPLES} samples ({_NOISE[noise]})",
+                  f"{PAPER_FIG7_SAMPLES} samples (caption; 'about 15' in the text)", "samples_to_beat_noise", "<=",
+                  float(PAPER_FIG7_SAMPLES), where={"scenario.kind": "fig7", "vision.noise": noise},
+                  protocol=_FIG7_NOTE, unit="samples") for noise in NOISE_LEVELS)
+    + tuple(Claim(f"fig7_control_{noise}", f"Fig. 7: control error about the perception noise ({_NOISE[noise]})",
+                  "≈ perception noise", "control_over_noise", "<=", 1.5,
+                  where={"scenario.kind": "fig7", "vision.noise": noise}, protocol=_CONTROL_NOTE, unit="ratio")
+            for noise in NOISE_LEVELS)
+    + (Claim("visibility", "markers visible 86.8 % of the time (the paper's hardware)", "0.868", "visibility", ">=",
+             PAPER_VISIBILITY, where={"scenario.kind": "failure", "vision.noise": "vision"},
+             protocol="fraction of marker observations detected over all frames of the run (babbling checked "
+                      "for predicted visibility, so ours is not the paper's free babbling)"),)
+)

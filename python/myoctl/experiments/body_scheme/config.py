@@ -1,0 +1,149 @@
+"""The body_scheme experiment's typed config and its presets."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ...config import Config, setting, with_overrides
+
+KINDS = ("fig7", "failure")
+FAULTS = ("block_joint", "deform_link", "tool")
+NOISE_LEVELS = ("vision", "paper")
+
+
+@dataclass(frozen=True)
+class RobotConfig(Config):
+    """The robot, its camera and how it babbles."""
+
+    model: str = setting("manipulator6_markers", doc="bundled model with tagged markers and a fixed camera")
+    camera: str = setting("scene_camera", doc="the model camera that sees the markers")
+    image_width: int = setting(1280, unit="px", range="[64, 4096]", doc="camera image width (the paper's 1280)")
+    image_height: int = setting(960, unit="px", range="[48, 4096]", doc="camera image height (the paper's 960)")
+    settle_s: float = setting(2.0, unit="s", range="(0, 60]",
+                              doc="each action is held this long before the frame is taken (the servos settle)")
+    babble_range: float = setting(0.5, range="(0, 1]",
+                                  doc="actions are drawn uniformly from this fraction of each joint's range, "
+                                      "centred on the range's middle")
+    max_angle_deg: float = setting(60.0, unit="deg", range="(0, 90]",
+                                   doc="the babbling check: a marker counts as visible if its tag faces the camera "
+                                       "within this angle (and projects inside the image)")
+    min_visible: int = setting(-1, unit="markers", range="[-1, 1000]",
+                               doc="markers predicted visible for an action to be sent (-1: all)")
+    max_tries: int = setting(2000, unit="draws", range="[1, 1000000]",
+                             doc="random draws per accepted action before the run gives up")
+
+
+@dataclass(frozen=True)
+class VisionConfig(Config):
+    """The observations: the vision core's own noise, or with noise injected at the paper's level."""
+
+    noise: str = setting("vision", choices=NOISE_LEVELS,
+                         doc="vision: the rendered tags as the AprilTag tracker measures them; paper: plus "
+                             "Gaussian noise per marker at the paper's level")
+    paper_position_sigma_m: float = setting(0.044, unit="m", range="[0, 1]",
+                                            doc="injected position noise, RMS over the 3 axes per marker (the "
+                                                "paper's sigma = 44 mm at 2 m)")
+    paper_rotation_sigma_deg: float = setting(15.0, unit="deg", range="[0, 90]",
+                                              doc="injected rotation noise, RMS angle per marker (the paper's "
+                                                  "3 sigma_rot = 45 deg)")
+    calibration_samples: int = setting(20, unit="frames", range="[2, 10000]",
+                                       doc="babbling frames that measure the noise of the relative transforms "
+                                           "against the simulator's ground truth (not learnt from)")
+
+
+@dataclass(frozen=True)
+class LearnerConfig(Config):
+    """The body scheme (myoctl.bodyscheme.BodySchemeConfig and LocalModelConfig)."""
+
+    max_complexity: int = setting(1, unit="actions", range="[0, 6]", doc="most actions one local model depends on")
+    complexity_penalty: float = setting(2.5, range="[0, inf)", doc="per action dependency, in cost units")
+    patience: int = setting(15, unit="samples", range="[1, 10000]",
+                            doc="samples without a valid structure before new models are sampled (|D_test|)")
+    train_window: int = setting(30, unit="samples", range="[1, 10000]", doc="training window (the paper's 30)")
+    test_window: int = setting(15, unit="samples", range="[1, 10000]", doc="test window (the paper's 15)")
+    min_test: int = setting(5, unit="samples", range="[1, 10000]", doc="test samples before a model can be valid")
+    lengthscale: float = setting(1.0, unit="rad", range="(0, 100]", doc="GP lengthscale on every action")
+    outlier_factor: float = setting(3.0, range="[1, 100]", doc="outlier gate in units of the threshold 3 sigma")
+    min_inlier_fraction: float = setting(0.8, range="(0, 1]", doc="inliers a valid model needs in its test window")
+    threshold_scale: float = setting(1.0, range="(0, 100]",
+                                     doc="the thresholds are threshold_scale x 3 sigma of the measured noise "
+                                         "(1: the paper's theta = 3 sigma)")
+
+
+@dataclass(frozen=True)
+class ScenarioConfig(Config):
+    """What the robot goes through."""
+
+    kind: str = setting("failure", choices=KINDS,
+                        doc="fig7: prediction and control error against training samples; failure: a fault at "
+                            "event_times[0], repaired at [1], again at [2] (Table I)")
+    samples: int = setting(400, unit="samples", range="[1, 100000]", doc="learning samples (failure) or the most "
+                                                                         "training samples (fig7)")
+    fault: str = setting("block_joint", choices=FAULTS,
+                         doc="block_joint: the fault joint is blocked where it is; deform_link / tool: the fault "
+                             "body is offset by fault_offset_m and turned by fault_angle_deg about fault_axis")
+    fault_joint: str = setting("joint6", doc="the joint block_joint blocks (the end effector's)")
+    fault_body: str = setting("link6", doc="the body deform_link and tool offset")
+    fault_offset_m: tuple[float, float, float] = setting((0.0, 0.0, 0.05), unit="m", range="[-1, 1]",
+                                                         doc="offset of the fault body in its parent's frame")
+    fault_axis: tuple[float, float, float] = setting((1.0, 0.0, 0.0), range="[-1, 1]",
+                                                     doc="axis of the fault body's extra rotation")
+    fault_angle_deg: float = setting(20.0, unit="deg", range="[-180, 180]", doc="the fault body's extra rotation")
+    event_times: tuple[int, int, int] = setting((100, 200, 300), unit="samples", range="[0, 100000]",
+                                                doc="fault, repair, fault again")
+    pretrain_samples: int = setting(30, unit="samples", range="[0, 10000]",
+                                    doc="failure: the engineered start's models (the true chain) learn from this "
+                                        "many samples before t = 0")
+    recovery_hold: int = setting(3, unit="samples", range="[1, 100]",
+                                 doc="recovered once the end effector is predicted within the thresholds on this "
+                                     "many samples in a row")
+    test_points: int = setting(30, unit="configurations", range="[1, 10000]",
+                               doc="fig7: held-out configurations the prediction error is measured on")
+    control_targets: int = setting(5, unit="targets", range="[1, 1000]",
+                                   doc="fig7: reachable targets the learned model drives the arm to, per size")
+    scratch_samples: int = setting(80, unit="samples", range="[0, 100000]",
+                                   doc="fig7: a scheme learnt from scratch on this many samples, to check the "
+                                       "structure it finds (0: skip)")
+
+
+@dataclass(frozen=True)
+class BodySchemeExperimentConfig(Config):
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    vision: VisionConfig = field(default_factory=VisionConfig)
+    learner: LearnerConfig = field(default_factory=LearnerConfig)
+    scenario: ScenarioConfig = field(default_factory=ScenarioConfig)
+
+
+BASE = BodySchemeExperimentConfig()
+# Table I, blocked joint: the end-effector joint (joint6) blocked at t = 100,
+# released at 200, blocked again at 300.
+BLOCKED_JOINT = BASE
+# Table I, deformed limb: the last link bent by 20 deg and pushed 5 cm out.
+DEFORMED_LIMB = with_overrides(BASE, {"scenario.fault": "deform_link"})
+# Scenario 2: a tool in the gripper held at another pose (10 cm further, turned 30 deg about z).
+TOOL = with_overrides(BASE, {"scenario.fault": "tool", "scenario.fault_offset_m": (0.0, 0.0, 0.10),
+                             "scenario.fault_axis": (0.0, 0.0, 1.0), "scenario.fault_angle_deg": 30.0})
+# Fig. 7: the 2-DOF arm, up to 20 training samples.
+FIG7 = with_overrides(BASE, {"robot.model": "arm2_markers", "robot.babble_range": 0.8, "scenario.kind": "fig7",
+                             "scenario.samples": 20, "scenario.fault_joint": "joint2", "scenario.fault_body": "link2"})
+
+
+def _paper_noise(cfg: BodySchemeExperimentConfig) -> BodySchemeExperimentConfig:
+    return with_overrides(cfg, {"vision.noise": "paper"})
+
+
+PRESETS = {"blocked_joint": BLOCKED_JOINT, "blocked_joint_paper_noise": _paper_noise(BLOCKED_JOINT),
+           "deformed_limb": DEFORMED_LIMB, "deformed_limb_paper_noise": _paper_noise(DEFORMED_LIMB),
+           "tool": TOOL, "tool_paper_noise": _paper_noise(TOOL),
+           "fig7": FIG7, "fig7_paper_noise": _paper_noise(FIG7)}
+
+
+def quick(cfg: BodySchemeExperimentConfig) -> BodySchemeExperimentConfig:
+    """A short run at 640 x 480: failure with events at 40 / 80 / 120 of 150 samples; fig7 up to 8 samples."""
+    over = {"robot.image_width": 640, "robot.image_height": 480, "vision.calibration_samples": 5}
+    if cfg.scenario.kind == "failure":
+        over.update({"scenario.samples": 150, "scenario.event_times": (40, 80, 120), "scenario.pretrain_samples": 20})
+    else:
+        over.update({"scenario.samples": 8, "scenario.test_points": 10, "scenario.control_targets": 2,
+                     "scenario.scratch_samples": 30})
+    return with_overrides(cfg, over)
+

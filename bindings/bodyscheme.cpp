@@ -86,6 +86,8 @@ void bind_configs(py::module_& m) {
       .def_readwrite("min_test", &LocalModelConfig::min_test, "test samples before a model can be valid, 1..test_window")
       .def_readwrite("outlier_factor", &LocalModelConfig::outlier_factor, "outlier gate in thresholds, >= 1")
       .def_readwrite("min_inlier_fraction", &LocalModelConfig::min_inlier_fraction, "of the test window, in (0, 1]")
+      .def_readwrite("change_samples", &LocalModelConfig::change_samples,
+                     ">= 1: this many samples in a row beyond the thresholds make a model invalid at once")
       .def_property_readonly("threshold_translation", &LocalModelConfig::threshold_translation, "3 sigma_translation, m")
       .def_property_readonly("threshold_rotation", &LocalModelConfig::threshold_rotation, "3 sigma_rotation, rad")
       .def("validate", &LocalModelConfig::validate, "ValueError naming the first field out of range.");

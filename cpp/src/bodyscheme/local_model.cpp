@@ -19,6 +19,7 @@ void LocalModelConfig::validate() const {
   if (!(outlier_factor >= 1.0) || !std::isfinite(outlier_factor)) {
     throw_argument_error("outlier_factor", "must be finite and >= 1, got " + std::to_string(outlier_factor));
   }
+  check_at_least("change_samples", change_samples, 1);
   if (!(min_inlier_fraction > 0.0 && min_inlier_fraction <= 1.0)) {
     throw_argument_error("min_inlier_fraction", "must be in (0, 1], got " + std::to_string(min_inlier_fraction));
   }
@@ -165,9 +166,21 @@ bool LocalModel::recent_inliers_within_threshold() const {
   return true;
 }
 
+bool LocalModel::recent_samples_beyond_threshold() const {
+  const int k = config_.change_samples;
+  if (static_cast<int>(test_.size()) < k) return false;
+  for (auto it = test_.end() - k; it != test_.end(); ++it) {
+    if (!it->outlier && it->error.translation < config_.threshold_translation() &&
+        it->error.rotation < config_.threshold_rotation()) {
+      return false;
+    }
+  }
+  return true;
+}
+
 bool LocalModel::valid() const {
   const TestError t = test_error();
-  return t.n >= config_.min_test && t.inlier_fraction() >= config_.min_inlier_fraction &&
+  return t.n >= config_.min_test && !recent_samples_beyond_threshold() && t.inlier_fraction() >= config_.min_inlier_fraction &&
          t.translation < config_.threshold_translation() && t.rotation < config_.threshold_rotation();
 }
 

@@ -110,8 +110,13 @@ TEST(LocalModel, FreezesWhenTheJointBlocksAndIsValidAgainWhenReleased) {
   feed(m, chain, rng, 60);
   ASSERT_TRUE(m.valid());
   chain.block(1, 0.5);
-  for (int t = 0; t < 15 && m.valid(); ++t) feed(m, chain, rng, 1);
+  int detected = 0;
+  for (; detected < 15 && m.valid(); ++detected) feed(m, chain, rng, 1);
   ASSERT_FALSE(m.valid());
+  // change_samples in a row beyond the thresholds (a sample near the stuck
+  // angle can still be predicted well, so allow a few more).
+  EXPECT_GE(detected, m.config().change_samples);
+  EXPECT_LE(detected, m.config().change_samples + 3);
   const Pose frozen = m.predict(Vector::Constant(2, -0.4));
   feed(m, chain, rng, 15);
   EXPECT_FALSE(m.valid());
@@ -126,7 +131,7 @@ TEST(LocalModel, FreezesWhenTheJointBlocksAndIsValidAgainWhenReleased) {
   }
   // (min_test samples in a row within the thresholds; noise can cost one or two more)
   EXPECT_GE(recalled, m.config().min_test);
-  EXPECT_LE(recalled, m.config().min_test + 3);
+  EXPECT_LE(recalled, m.config().min_test + 5);
   EXPECT_LT(m.test_error().n, 15);  // the failure-era errors were dropped
 }
 

@@ -28,8 +28,11 @@
 //      the state it describes, not retrained on the changed body.
 // Validity (the paper's test, θ = 3σ): at least min_test samples in the test
 // window, the mean translational error of its inliers < 3 σ_trans, the mean
-// rotational error < 3 σ_rot, and at least min_inlier_fraction of them
-// inliers (so a body change whose errors are all outliers is invalid too).
+// rotational error < 3 σ_rot, at least min_inlier_fraction of them
+// inliers (so a body change whose errors are all outliers is invalid too),
+// and not the last change_samples samples all beyond a threshold: a body
+// change is noticed within change_samples samples, not after the window's
+// mean has caught up with it.
 // A model is established once it has been valid. A frozen model is recalled
 // (valid again at once) when each of its last min_test samples is predicted
 // within the thresholds: its older test errors, from the other body state,
@@ -61,6 +64,7 @@ struct LocalModelConfig {
   int min_test = 5;                  // test samples before a model can be valid, 1..test_window
   double outlier_factor = 3.0;       // outlier gate in units of the threshold 3σ (>= 1)
   double min_inlier_fraction = 0.8;  // of the test window, in (0, 1]
+  int change_samples = 3;            // this many samples in a row beyond the thresholds: invalid at once, >= 1
 
   double threshold_translation() const { return 3.0 * sigma_translation; }
   double threshold_rotation() const { return 3.0 * sigma_rotation; }
@@ -131,6 +135,7 @@ class LocalModel {
   Vector select(const VectorRef& a) const;
   void check_actions(const VectorRef& a) const;
   bool recent_inliers_within_threshold() const;
+  bool recent_samples_beyond_threshold() const;
   void refit();
 
   int from_, to_;

@@ -20,10 +20,12 @@ _RECOVERY_NOTE = ("samples from the event until the end effector (relative to th
                   "the structure in use before the sample is learnt) is within the thresholds on 3 samples in a "
                   "row; thresholds 3 sigma of the base-to-end-effector noise measured in calibration (our choice: "
                   "the paper does not define its recovery time); the claim holds if our mean is within the "
-                  "paper's mean + 2 sd")
+                  "paper's mean + 2 sd; a run that does not recover before the next event counts that whole "
+                  "interval")
 _FIG7_NOTE = ("the true chain's local models learnt from n samples (the structure given, as for the paper's "
               "robot with known ground truth); mean end-effector position error over 30 held-out configurations "
-              "against the exact pose; the marker noise is the observed end effector's error")
+              "against the exact pose; the marker noise is the observed end effector's error; never below it "
+              "counts as 21")
 _CONTROL_NOTE = ("mean exact end-effector error, relative to the base marker, after reaching 5 targets through "
                  "the model learnt from 20 samples, over the perception noise; 'about' read as within 1.5x")
 

@@ -40,11 +40,12 @@ class VisionConfig(Config):
                          doc="vision: the rendered tags as the AprilTag tracker measures them; paper: plus "
                              "Gaussian noise per marker at the paper's level")
     paper_position_sigma_m: float = setting(0.044, unit="m", range="[0, 1]",
-                                            doc="injected position noise, RMS over the 3 axes per marker (the "
-                                                "paper's sigma = 44 mm at 2 m)")
+                                            doc="injected position noise: RMS (3-D) of the difference of two "
+                                                "markers, each marker getting 1/sqrt(2) of it (the paper's "
+                                                "sigma = 44 mm at 2 m)")
     paper_rotation_sigma_deg: float = setting(15.0, unit="deg", range="[0, 90]",
-                                              doc="injected rotation noise, RMS angle per marker (the paper's "
-                                                  "3 sigma_rot = 45 deg)")
+                                              doc="injected rotation noise: RMS angle of the relative rotation of "
+                                                  "two markers, 1/sqrt(2) each (the paper's 3 sigma_rot = 45 deg)")
     calibration_samples: int = setting(20, unit="frames", range="[2, 10000]",
                                        doc="babbling frames that measure the noise of the relative transforms "
                                            "against the simulator's ground truth (not learnt from)")
@@ -64,6 +65,8 @@ class LearnerConfig(Config):
     lengthscale: float = setting(1.0, unit="rad", range="(0, 100]", doc="GP lengthscale on every action")
     outlier_factor: float = setting(3.0, range="[1, 100]", doc="outlier gate in units of the threshold 3 sigma")
     min_inlier_fraction: float = setting(0.8, range="(0, 1]", doc="inliers a valid model needs in its test window")
+    change_samples: int = setting(3, unit="samples", range="[1, 1000]",
+                                  doc="this many samples in a row beyond the thresholds make a model invalid at once")
     threshold_scale: float = setting(1.0, range="(0, 100]",
                                      doc="the thresholds are threshold_scale x 3 sigma of the measured noise "
                                          "(1: the paper's theta = 3 sigma)")
@@ -117,8 +120,12 @@ BASE = BodySchemeExperimentConfig()
 # Table I, blocked joint: the end-effector joint (joint6) blocked at t = 100,
 # released at 200, blocked again at 300.
 BLOCKED_JOINT = BASE
-# Table I, deformed limb: the last link bent by 20 deg and pushed 5 cm out.
-DEFORMED_LIMB = with_overrides(BASE, {"scenario.fault": "deform_link"})
+# Table I, deformed limb: the last link bent by 60 deg about x and pushed 10 cm
+# out. The paper gives no magnitude; this one exceeds its thresholds (3 sigma =
+# 150 mm, 45 deg), so that it can be noticed at the paper's noise too (a 20 deg,
+# 5 cm bend is within them: seed 100 at the paper's noise never noticed it).
+DEFORMED_LIMB = with_overrides(BASE, {"scenario.fault": "deform_link", "scenario.fault_offset_m": (0.0, 0.0, 0.10),
+                                      "scenario.fault_angle_deg": 60.0})
 # Scenario 2: a tool in the gripper held at another pose (10 cm further, turned 30 deg about z).
 TOOL = with_overrides(BASE, {"scenario.fault": "tool", "scenario.fault_offset_m": (0.0, 0.0, 0.10),
                              "scenario.fault_axis": (0.0, 0.0, 1.0), "scenario.fault_angle_deg": 30.0})

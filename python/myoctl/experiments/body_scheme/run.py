@@ -53,9 +53,12 @@ class Robot:
         self.rng = np.random.default_rng(seed)
         self.noise_rng = np.random.default_rng([seed, 1])
         v = cfg.vision
-        # RMS over 3 axes -> per axis.
-        self.position_sigma = v.paper_position_sigma_m / math.sqrt(3) if v.noise == "paper" else 0.0
-        self.rotation_sigma = math.radians(v.paper_rotation_sigma_deg) / math.sqrt(3) if v.noise == "paper" else 0.0
+        # The paper's sigma is the noise of what its local models see, a relative transform between two
+        # markers: each marker gets sigma / sqrt(2), so that their difference has sigma; and per axis,
+        # sigma / sqrt(3) of the 3-D RMS.
+        per_axis = 1.0 / math.sqrt(6) if v.noise == "paper" else 0.0
+        self.position_sigma = v.paper_position_sigma_m * per_axis
+        self.rotation_sigma = math.radians(v.paper_rotation_sigma_deg) * per_axis
         self.rejected = {"collision": 0, "visibility": 0}
         self.frames = 0
         self.seen = 0
@@ -170,6 +173,7 @@ def scheme_config(cfg: BodySchemeExperimentConfig, n_parts: int, n_actions: int,
     loc.lengthscale, loc.train_window, loc.test_window = lc.lengthscale, lc.train_window, lc.test_window
     loc.min_test, loc.outlier_factor, loc.min_inlier_fraction = min(lc.min_test, lc.test_window), lc.outlier_factor, \
         lc.min_inlier_fraction
+    loc.change_samples = lc.change_samples
     c.local = loc
     c.validate()
     return c
@@ -208,7 +212,10 @@ def run_fig7(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> dict
     perception = float(np.mean([np.linalg.norm(_relative_position(o[0], o[ee]) - _relative_position(t[0], t[ee]))
                                 for o, t in seen])) if seen else float("nan")
 
-    scheme = bodyscheme.BodyScheme(scheme_config(cfg, nj + 1, nj, noise, start_empty=True))
+    # The structure is given and kept: no new local models are sampled (patience beyond the run).
+    fixed = scheme_config(cfg, nj + 1, nj, noise, start_empty=True)
+    fixed.patience = sc.samples + 1
+    scheme = bodyscheme.BodyScheme(fixed)
     scheme.set_structure([scheme.add_model(a, b, acts) for a, b, acts in true_chain(nj)])
     targets = truth_ee[: sc.control_targets]
     prediction, control = [], []
@@ -224,7 +231,8 @@ def run_fig7(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> dict
             errors.append(float(np.linalg.norm(_relative_position(reached[0], reached[ee]) - target)))
         control.append(float(np.mean(errors)))
     below = [e < perception for e in prediction]
-    beats_at = next((n + 1 for n in range(len(below)) if all(below[n:])), -1)
+    # Never below the noise: one more than the samples (a lower bound), so the mean over seeds stays one.
+    beats_at = next((n + 1 for n in range(len(below)) if all(below[n:])), len(below) + 1)
 
     scratch_at, scratch_ok = -1, False
     if sc.scratch_samples > 0:
@@ -302,14 +310,20 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
         valid.append(scheme.structure_valid)
         sampled.append(report.models_sampled)
 
-    recovery = []
+    recovery, recovered, detection = [], [], []
     bounds = events + [sc.samples]
     for k, start in enumerate(events):
-        recovery.append(_recovery(within, scored, start, bounds[k + 1], sc.recovery_hold))
+        got = _recovery(within, scored, start, bounds[k + 1], sc.recovery_hold)
+        # Not recovered before the next event: the whole interval (a lower bound; full_recovery says so).
+        recovery.append(got if got >= 0 else bounds[k + 1] - start)
+        recovered.append(got >= 0)
+        # Noticed: the structure in use turned invalid (a local model of it failed its test).
+        detection.append(next((t - start for t in range(start, bounds[k + 1]) if not valid[t]), -1))
     metrics = {
+        "detected_after_failure": detection[0], "detected_after_failure_again": detection[2],
         "recovery_after_failure": recovery[0], "recovery_after_repair": recovery[1],
         "recovery_after_failure_again": recovery[2],
-        "full_recovery": int(all(r >= 0 for r in recovery)),
+        "full_recovery": int(all(recovered)),
         "visibility": robot.visibility,
         "rejected_collision": robot.rejected["collision"], "rejected_visibility": robot.rejected["visibility"],
         "models_sampled": int(sum(sampled)), "models_at_end": scheme.n_models,

@@ -1,0 +1,61 @@
+"""The body_scheme experiment on quick settings: Fig. 7 on arm2_markers learns
+(the error falls, the scheme learnt from scratch finds the true chain), is
+deterministic per seed, and a blocked joint on manipulator6_markers is
+detected within a few samples and repaired by new local models."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from myoctl.config import ConfigError, with_overrides
+from myoctl.experiments import body_scheme as bs
+
+
+def small(cfg, **over):
+    return with_overrides(bs.quick(cfg), {"robot.image_width": 640, "robot.image_height": 480, **over})
+
+
+@pytest.fixture(scope="module")
+def fig7():
+    return bs.run(small(bs.FIG7), seed=0)
+
+
+def test_fig7_error_falls_and_the_scratch_structure_is_the_chain(fig7):
+    m = fig7["metrics"]
+    prediction = m["prediction_error_m"]
+    assert len(prediction) == 8
+    assert np.mean(prediction[-3:]) < 0.5 * np.mean(prediction[:2])
+    assert m["perception_noise_m"] > 0
+    assert m["scratch_structure_correct"] == 1
+    assert 0 < m["scratch_samples_to_structure"] <= 30
+    assert m["visibility"] > 0.9  # arm2's tags face the camera; the babbling checks visibility
+
+
+def test_fig7_is_deterministic_per_seed(fig7):
+    again = bs.run(small(bs.FIG7), seed=0)
+    assert again["metrics"] == fig7["metrics"]
+    other = bs.run(small(bs.FIG7), seed=1)
+    assert other["metrics"]["prediction_error_m"] != fig7["metrics"]["prediction_error_m"]
+
+
+def test_a_blocked_joint_is_detected_and_repaired():
+    cfg = small(bs.PRESETS["blocked_joint"], **{"scenario.samples": 90, "scenario.event_times": (40, 90, 90)})
+    r = bs.run(cfg, seed=2)
+    tr = r["traces"]
+    valid = tr["valid"]
+    assert all(valid[30:40]), "the engineered structure holds before the fault"
+    detected = next(t for t in range(40, 90) if not valid[t])
+    # change_samples (3) in a row beyond the thresholds, counted in samples where the end-effector tag was
+    # seen (the blocked roll joint turns it away from the camera), one more for a sample near the stuck angle.
+    seen = sum(not np.isnan(e) for e in tr["error_m"][40:detected])
+    assert seen <= 4, (detected, seen)
+    assert sum(tr["sampled"][40:]) > 0  # new local models were sampled for the changed link
+    assert r["metrics"]["recovery_after_failure"] >= 0
+    assert r["timing"]["update_ms"]["p99"] > 0
+
+
+def test_config_rejects_bad_values_by_key():
+    with pytest.raises(ConfigError, match="scenario.fault"):
+        with_overrides(bs.BASE, {"scenario.fault": "melted"})
+    with pytest.raises(ConfigError, match="robot.babble_range"):
+        with_overrides(bs.BASE, {"robot.babble_range": 0})

@@ -251,12 +251,14 @@ Threading: not thread-safe; calls on one object are serialised by its lock
       .def("structure", locked(&BodyScheme::structure), "The structure in use: a list of StructureEdge.")
       .def("predict", locked(&BodyScheme::predict), py::arg("a"),
            "Poses (list of Pose) of every part relative to the root at actions a.")
-      .def("reach", [](const BodyScheme& self, int part, const Eigen::Vector3d& target, const Vector& a0,
+      .def("reach", [](const BodyScheme& self, int part, const Eigen::Vector3d& target, const Matrix& a0,
                        const Vector& lower, const Vector& upper, int max_iterations, double tolerance) {
+             // a0: one start (n_actions,) or several (k, n_actions): numpy's 1-D array arrives as a column.
+             const Matrix starts = (a0.cols() == 1 && a0.rows() == self.config().n_actions) ? Matrix(a0.transpose()) : a0;
              BodyScheme::ReachResult r;
              {
                ObjectLock<> lock(self);
-               r = self.reach(part, target, a0, lower, upper, max_iterations, tolerance);
+               r = self.reach_from(part, target, starts, lower, upper, max_iterations, tolerance);
              }
              py::dict d;
              d["actions"] = r.actions;
@@ -266,8 +268,9 @@ Threading: not thread-safe; calls on one object are serialised by its lock
            }, py::arg("part"), py::arg("target"), py::arg("a0"), py::arg("lower"), py::arg("upper"),
            py::arg("max_iterations") = 200, py::arg("tolerance") = 1e-5, R"doc(
 Actions bringing `part`'s origin to `target` (root frame, m) through the
-learned model (Eq. 10, damped Gauss-Newton descent within [lower, upper]):
-{'actions', 'predicted_error' (m), 'iterations'}.)doc")
+learned model (Eq. 10, damped Gauss-Newton descent within [lower, upper])
+from `a0`, one start (n_actions,) or several (k, n_actions), keeping the
+lowest predicted error: {'actions', 'predicted_error' (m), 'iterations'}.)doc")
       .def_property_readonly("n_models", locked(&BodyScheme::n_models))
       .def("model_ids", locked(&BodyScheme::model_ids), "Ids of the pool's models, oldest first (gaps where dropped).")
       .def_property_readonly("has_structure", locked(&BodyScheme::has_structure))

@@ -324,4 +324,20 @@ BodyScheme::ReachResult BodyScheme::reach(int part, const Eigen::Vector3d& targe
   return out;
 }
 
+BodyScheme::ReachResult BodyScheme::reach_from(int part, const Eigen::Vector3d& target, const MatrixRef& starts,
+                                               const VectorRef& lower, const VectorRef& upper, int max_iterations,
+                                               double tolerance) const {
+  check_shape("starts", starts, -1, config_.n_actions);
+  check_at_least("starts (rows)", starts.rows(), 1);
+  ReachResult best;
+  int iterations = 0;
+  for (Index k = 0; k < starts.rows(); ++k) {
+    ReachResult r = reach(part, target, starts.row(k).transpose(), lower, upper, max_iterations, tolerance);
+    iterations += r.iterations;
+    if (k == 0 || r.predicted_error < best.predicted_error) best = std::move(r);
+  }
+  best.iterations = iterations;
+  return best;
+}
+
 }  // namespace myoctl::bodyscheme

@@ -96,6 +96,13 @@ TEST(BodyScheme, PredictsThroughTheTreeAndReachesATarget) {
   EXPECT_LT(r.predicted_error, 0.01);
   EXPECT_LT((r.actions - q_star).norm(), 0.03) << r.actions.transpose();
   EXPECT_LT(r.iterations, 50);
+  // Several starts: the best of them, never worse than the first alone.
+  Matrix starts(3, 2);
+  starts << 0, 0, 1.0, -1.0, -1.0, 1.0;
+  const auto best = scheme.reach_from(2, target, starts, lo, hi);
+  EXPECT_LE(best.predicted_error, r.predicted_error + 1e-12);
+  EXPECT_THROW(scheme.reach_from(2, target, Matrix(0, 2), lo, hi), std::invalid_argument);
+  EXPECT_THROW(scheme.reach_from(2, target, Matrix::Zero(1, 3), lo, hi), std::invalid_argument);
   const auto reached = chain.poses(r.actions);
   EXPECT_LT((relative_transform(reached[0], reached[2]).position - target).norm(), 0.01);
 }

@@ -141,6 +141,12 @@ class BodyScheme {
   };
   ReachResult reach(int part, const Eigen::Vector3d& target, const VectorRef& a0, const VectorRef& lower,
                     const VectorRef& upper, int max_iterations = 200, double tolerance = 1e-5) const;
+  // The same from each row of `starts` (k×n_actions, k >= 1): the result of
+  // the lowest predicted error (the descent is local; an arm's targets can
+  // need another elbow or wrist configuration than the first start's).
+  // iterations is the sum over the starts.
+  ReachResult reach_from(int part, const Eigen::Vector3d& target, const MatrixRef& starts, const VectorRef& lower,
+                         const VectorRef& upper, int max_iterations = 200, double tolerance = 1e-5) const;
 
  private:
   struct Entry {

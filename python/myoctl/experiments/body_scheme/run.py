@@ -218,6 +218,9 @@ def run_fig7(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> dict
     scheme = bodyscheme.BodyScheme(fixed)
     scheme.set_structure([scheme.add_model(a, b, acts) for a, b, acts in true_chain(nj)])
     targets = truth_ee[: sc.control_targets]
+    # Reaching starts: home and the corners of the babbling box halfway out (the descent is local).
+    corners = np.array(np.meshgrid(*[[-0.5, 0.5]] * nj)).reshape(nj, -1).T
+    starts = np.vstack([robot.home, 0.5 * (robot.lo + robot.hi) + corners * 0.5 * (robot.hi - robot.lo)])
     prediction, control = [], []
     for q, observed, _ in train:
         scheme.observe(q, observed)
@@ -225,7 +228,7 @@ def run_fig7(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> dict
                                          for (qt, _, _), te in zip(test, truth_ee)])))
         errors = []
         for target in targets:
-            r = scheme.reach(ee, target, robot.home, robot.lo, robot.hi)
+            r = scheme.reach(ee, target, starts, robot.lo, robot.hi)
             robot.move(r["actions"])
             reached = robot.truth()
             errors.append(float(np.linalg.norm(_relative_position(reached[0], reached[ee]) - target)))

@@ -12,6 +12,17 @@ set(MYOCTL_TEST_ENV "MYOCTL_MODELS_DIR=${PROJECT_SOURCE_DIR}/models")
 # cmake/sanitizers.cmake); so does every test that runs a program linking the
 # sanitized library.
 set(MYOCTL_PYTHON_TEST_ENV "PYTHONPATH=${PROJECT_BINARY_DIR}/python" ${MYOCTL_TEST_ENV} ${MYOCTL_SANITIZE_ENV})
+# benchmarks/<name>_bench.py --quick as the ctest <name>_bench_quick, so a
+# benchmark cannot rot; it writes into the build tree, never over its
+# benchmarks/results/<name>.json.
+function(myoctl_add_quick_benchmark name)
+  if(MYOCTL_BUILD_PYTHON)
+    add_test(NAME ${name}_bench_quick
+      COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/benchmarks/${name}_bench.py --quick
+              --output ${PROJECT_BINARY_DIR}/benchmarks/${name}_quick.json)
+    set_tests_properties(${name}_bench_quick PROPERTIES ENVIRONMENT "${MYOCTL_PYTHON_TEST_ENV}" TIMEOUT 300)
+  endif()
+endfunction()
 include(cpp/core/tests.cmake)
 include(cpp/sim/tests.cmake)
 include(cpp/gp/tests.cmake)

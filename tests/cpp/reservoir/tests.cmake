@@ -24,12 +24,5 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   gtest_discover_tests(myoctl_reservoir_alloc_tests DISCOVERY_TIMEOUT 60)
 endif()
 
-# The benchmark runs on a short setting so it cannot rot (writes into the
-# build tree, never over benchmarks/results/reservoir.json).
-if(MYOCTL_BUILD_PYTHON)
-  add_test(NAME reservoir_bench_quick
-    COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/benchmarks/reservoir_bench.py --quick
-            --output ${PROJECT_BINARY_DIR}/benchmarks/reservoir_quick.json)
-  set_tests_properties(reservoir_bench_quick PROPERTIES
-    ENVIRONMENT "${MYOCTL_PYTHON_TEST_ENV}" TIMEOUT 300)
-endif()
+# The reservoir benchmark on a short setting.
+myoctl_add_quick_benchmark(reservoir)

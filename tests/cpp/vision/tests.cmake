@@ -8,13 +8,5 @@ list(APPEND MYOCTL_CPP_TESTS
   cpp/vision/test_visibility.cpp
 )
 
-# The vision benchmark on a short setting (3 frames per case), so it cannot
-# rot; the real run writes benchmarks/results/vision.json.
-if(MYOCTL_BUILD_PYTHON)
-  add_test(NAME vision_bench_quick
-    COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/benchmarks/vision_bench.py --quick
-            --output ${PROJECT_BINARY_DIR}/benchmarks/vision_quick.json)
-  set_tests_properties(vision_bench_quick PROPERTIES
-    ENVIRONMENT "${MYOCTL_PYTHON_TEST_ENV}"
-    TIMEOUT 300)
-endif()
+# The vision benchmark on a short setting (3 frames per case).
+myoctl_add_quick_benchmark(vision)

@@ -103,6 +103,8 @@ void bind_configs(py::module_& m) {
                      ">= 0, per action dependency in cost units; above 2 the layered search is optimal")
       .def_readwrite("patience", &BodySchemeConfig::patience,
                      "samples without a spanning tree before new models are sampled, >= 1 (the paper's 15)")
+      .def_readwrite("trial_samples", &BodySchemeConfig::trial_samples,
+                     ">= 1: samples a new model may learn without being valid before it is dropped")
       .def_readwrite("memory", &BodySchemeConfig::memory, "remembered structures, >= 1")
       .def_readwrite("max_models", &BodySchemeConfig::max_models, "pool size limit, >= 1")
       .def_readwrite("start_empty", &BodySchemeConfig::start_empty,
@@ -215,6 +217,7 @@ Threading: not thread-safe; calls on one object are serialised by its lock.
       .def_property_readonly("valid", locked(&LocalModel::valid))
       .def_property_readonly("established", locked(&LocalModel::established))
       .def_property_readonly("n_train", locked(&LocalModel::n_train))
+      .def_property_readonly("n_scored", locked(&LocalModel::n_scored), "samples scored since the model was made")
       .def_property_readonly("test_error", locked(&LocalModel::test_error))
       .def_property_readonly("cost", locked(&LocalModel::cost))
       .def_property_readonly("config", locked(&LocalModel::config), "a copy");

@@ -45,6 +45,7 @@ void BodySchemeConfig::validate() const {
   check_in_range("max_complexity", max_complexity, 0, n_actions);
   check_non_negative("complexity_penalty", complexity_penalty);
   check_at_least("patience", patience, 1);
+  check_at_least("trial_samples", trial_samples, 1);
   check_at_least("memory", memory, 1);
   check_at_least("max_models", max_models, 1);
   local.validate();
@@ -163,13 +164,13 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
   // Sampling is adaptation to a changed body: before the first structure
   // the initial pool keeps learning.
   if (!tree_.empty() && ++without_tree_ >= config_.patience) {
-    // Models that had a full test window and were never valid have had
+    // Models scored on trial_samples samples that were never valid have had
     // their chance; younger ones keep theirs.
     const std::size_t before = pool_.size();
     pool_.erase(std::remove_if(pool_.begin(), pool_.end(),
                                [&](const Entry& e) {
                                  return !e.model->established() && !remembered(e.id) &&
-                                        e.model->test_error().n >= config_.local.test_window;
+                                        e.model->n_scored() >= config_.trial_samples;
                                }),
                 pool_.end());
     report.models_dropped = static_cast<int>(before - pool_.size());
@@ -187,12 +188,12 @@ int BodyScheme::sample_across_components() {
     if (e.model->valid()) parent[find_root(parent, e.model->from())] = find_root(parent, e.model->to());
   }
   const auto subsets = subsets_up_to(config_.n_actions, config_.max_complexity, config_.max_models);
-  // A pair that still has a young model (never valid, test window not full)
-  // is waiting for it, not for a new one.
+  // A pair that still has a young model (never valid, scored on fewer than
+  // trial_samples samples) is waiting for it, not for a new one.
   const auto has_young_model = [&](int i, int j) {
     return std::any_of(pool_.begin(), pool_.end(), [&](const Entry& e) {
       return e.model->from() == i && e.model->to() == j && !e.model->established() &&
-             e.model->test_error().n < config_.local.test_window;
+             e.model->n_scored() < config_.trial_samples;
     });
   };
   int sampled = 0;

@@ -66,6 +66,7 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
     s.outlier = s.error.translation > gate * config_.threshold_translation() ||
                 s.error.rotation > gate * config_.threshold_rotation();
     test_.push_back(s);
+    ++n_scored_;
     if (static_cast<int>(test_.size()) > config_.test_window) test_.pop_front();
     scored = s;
   }

@@ -23,14 +23,15 @@
 //   - once a structure has been found, after `patience` samples in a row
 //     without a valid spanning tree (the paper's |D_test| = 15), new local
 //     models are sampled (before the first structure the initial pool just
-//     keeps learning): for every pair
-//     of parts across the components the valid models leave apart (and
-//     without a young model still filling its first test window), one per
+//     keeps learning): for every pair of parts across the components the
+//     valid models leave apart, and without a young model (never valid,
+//     scored on fewer than trial_samples samples) still learning, one per
 //     subset of at most max_complexity actions, trained on the samples of
 //     those `patience` steps (LocalModel::seed) and tested on the samples
-//     that follow, so a new model can be valid min_test samples later.
-//     Models that had a full test window without ever being valid and
-//     belong to no remembered structure are dropped first.
+//     that follow. Models scored on trial_samples samples without ever being
+//     valid and belonging to no remembered structure are dropped first: a
+//     link that needs more data than the seed window keeps learning for
+//     trial_samples samples instead of being replaced every `patience`.
 // Learning from scratch samples every pair of parts at every complexity up to
 // max_complexity at construction; start_empty = true leaves the pool empty
 // for an engineered start (add_model, then train with observe).
@@ -64,6 +65,7 @@ struct BodySchemeConfig {
   double complexity_penalty = 2.5;   // per action dependency, in cost units (>= 0); above 2 (a
                                      // valid model's largest cost) the layered search is optimal
   int patience = 15;                 // samples without a spanning tree before new models are sampled (>= 1)
+  int trial_samples = 60;            // samples a new model may learn without being valid before it is dropped (>= 1)
   int memory = 8;                    // remembered structures (>= 1)
   int max_models = 4096;             // the pool never holds more (>= 1)
   bool start_empty = false;          // false: sample every pair and subset at construction

@@ -114,6 +114,9 @@ class LocalModel {
   bool valid() const;
   bool established() const { return established_; }
   int n_train() const { return static_cast<int>(train_.size()); }
+  // Samples scored since the model was made (its test window holds the last
+  // test_window of them).
+  long long n_scored() const { return n_scored_; }
   TestError test_error() const;
   // The cost the structure search ranks valid models by: the inliers' mean
   // translational plus rotational error, each relative to its threshold
@@ -145,6 +148,7 @@ class LocalModel {
   std::deque<Sample> train_;
   std::deque<SampleError> test_;
   bool established_ = false;
+  long long n_scored_ = 0;
   Eigen::Matrix<double, 12, 1> mean_ = Eigen::Matrix<double, 12, 1>::Zero();  // window mean
   std::optional<gp::GaussianProcess> rotation_gp_, translation_gp_;           // |A| >= 1 only
 };

@@ -59,6 +59,9 @@ class LearnerConfig(Config):
     complexity_penalty: float = setting(2.5, range="[0, inf)", doc="per action dependency, in cost units")
     patience: int = setting(15, unit="samples", range="[1, 10000]",
                             doc="samples without a valid structure before new models are sampled (|D_test|)")
+    trial_samples: int = setting(60, unit="samples", range="[1, 100000]",
+                                 doc="samples a newly sampled model may learn without being valid before it is "
+                                     "dropped")
     train_window: int = setting(30, unit="samples", range="[1, 10000]", doc="training window (the paper's 30)")
     test_window: int = setting(15, unit="samples", range="[1, 10000]", doc="test window (the paper's 15)")
     min_test: int = setting(5, unit="samples", range="[1, 10000]", doc="test samples before a model can be valid")
@@ -120,12 +123,15 @@ BASE = BodySchemeExperimentConfig()
 # Table I, blocked joint: the end-effector joint (joint6) blocked at t = 100,
 # released at 200, blocked again at 300.
 BLOCKED_JOINT = BASE
-# Table I, deformed limb: the last link bent by 60 deg about x and pushed 10 cm
-# out. The paper gives no magnitude; this one exceeds its thresholds (3 sigma =
+# Table I, deformed limb: the last link bent by 60 deg and pushed 10 cm out.
+# The paper gives no magnitude; this one exceeds its thresholds (3 sigma =
 # 150 mm, 45 deg), so that it can be noticed at the paper's noise too (a 20 deg,
 # 5 cm bend is within them: seed 100 at the paper's noise never noticed it).
+# The bend is about the link's y axis, the tag's normal, so the tag still faces
+# the camera (bent about x it turned away: the end effector was seen too
+# rarely to relearn, seeds 200-203 at the vision core's noise).
 DEFORMED_LIMB = with_overrides(BASE, {"scenario.fault": "deform_link", "scenario.fault_offset_m": (0.0, 0.0, 0.10),
-                                      "scenario.fault_angle_deg": 60.0})
+                                      "scenario.fault_axis": (0.0, 1.0, 0.0), "scenario.fault_angle_deg": 60.0})
 # Scenario 2: a tool in the gripper held at another pose (10 cm further, turned 30 deg about z).
 TOOL = with_overrides(BASE, {"scenario.fault": "tool", "scenario.fault_offset_m": (0.0, 0.0, 0.10),
                              "scenario.fault_axis": (0.0, 0.0, 1.0), "scenario.fault_angle_deg": 30.0})

@@ -8,7 +8,8 @@ Samples: checked babbling frames of the body_scheme experiment (its Robot:
 collision and visibility check, 2 s settle, rendered at --width x --height),
 collected once, then fed to schemes learning from scratch with every pair of
 the 7 markers at complexity <= 1 (21 x 7 = 147 local models) and <= 2 (21 x
-22 = 462), and to the engineered start of the failure scenarios (the true
+22 = 462; reported: whether the structure is the true chain at the end, and since which
+sample it has been), and to the engineered start of the failure scenarios (the true
 chain's 6 models). Times: median, p99 and max over the samples (the machine
 is shared: max is the noisiest).
 
@@ -51,13 +52,16 @@ def time_scheme(cfg, samples, noise, max_complexity: int | None) -> dict:
     if start_empty:
         scheme.set_structure([scheme.add_model(a, b, acts) for a, b, acts in body_scheme.true_chain(nj)])
     models = scheme.n_models
-    times = []
-    for q, observed in samples:
+    times, true_since = [], None
+    want = body_scheme.true_chain(nj)
+    for n, (q, observed) in enumerate(samples, 1):
         t0 = time.perf_counter()
         scheme.observe(q, observed)
         times.append(time.perf_counter() - t0)
-    return {"models": models, "models_at_end": scheme.n_models, "structure_found": bool(scheme.has_structure),
-            "observe_ms": stats_ms(times)}
+        is_true = scheme.structure_valid and body_scheme.structure_of(scheme) == want
+        true_since = (true_since or n) if is_true else None
+    return {"models": models, "models_at_end": scheme.n_models, "structure_is_true_chain": true_since is not None,
+            "true_chain_since_sample": true_since, "observe_ms": stats_ms(times)}
 
 
 def main() -> None:

@@ -59,3 +59,24 @@ def test_config_rejects_bad_values_by_key():
         with_overrides(bs.BASE, {"scenario.fault": "melted"})
     with pytest.raises(ConfigError, match="robot.babble_range"):
         with_overrides(bs.BASE, {"robot.babble_range": 0})
+
+
+def test_the_six_dof_arm_learns_its_chain_from_scratch():
+    """manipulator6_markers, nothing wrong: from the pool of every marker pair at complexity <= 1
+    (147 local models) the structure found is the true kinematic chain."""
+    cfg = small(bs.PRESETS["blocked_joint"])
+    robot = bs.Robot(cfg, seed=3)
+    robot.move(robot.home)
+    noise = bs.calibrate(robot, 10)
+    from myoctl import bodyscheme
+
+    scheme = bodyscheme.BodyScheme(bs.scheme_config(cfg, 7, 6, noise, start_empty=False))
+    assert scheme.n_models == 147
+    found = None
+    for t in range(150):
+        q, observed, _ = robot.sample()
+        scheme.observe(q, observed)
+        if scheme.structure_valid and bs.structure_of(scheme) == bs.true_chain(6):
+            found = t + 1
+            break
+    assert found is not None, bs.structure_of(scheme) if scheme.has_structure else "no structure"

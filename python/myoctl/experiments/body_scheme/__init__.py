@@ -40,7 +40,7 @@ EXPERIMENT = Experiment(
     quick=quick,
     summary=summary,
     headline_metric="recovery_after_failure",
-    table_metrics=("recovery_after_repair", "recovery_after_failure_again", "full_recovery", "visibility",
-                   "samples_to_beat_noise", "control_over_noise"),
+    table_metrics=("failures_noticed", "recovery_after_repair", "recovery_after_failure_again", "full_recovery",
+                   "visibility", "samples_to_beat_noise", "control_over_noise"),
     claims=CLAIMS,
 )

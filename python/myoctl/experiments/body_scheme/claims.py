@@ -21,7 +21,8 @@ _RECOVERY_NOTE = ("samples from the event until the end effector (relative to th
                   "row; thresholds 3 sigma of the base-to-end-effector noise measured in calibration (our choice: "
                   "the paper does not define its recovery time); the claim holds if our mean is within the "
                   "paper's mean + 2 sd; a run that does not recover before the next event counts that whole "
-                  "interval")
+                  "interval, and so does a failure the scheme never noticed (no model of its structure turned "
+                  "invalid: the fault stayed within the thresholds)")
 _FIG7_NOTE = ("the true chain's local models learnt from n samples (the structure given, as for the paper's "
               "robot with known ground truth); mean end-effector position error over 30 held-out configurations "
               "against the exact pose; the marker noise is the observed end effector's error; never below it "

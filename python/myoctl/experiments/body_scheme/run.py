@@ -318,13 +318,18 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
     bounds = events + [sc.samples]
     for k, start in enumerate(events):
         got = _recovery(within, scored, start, bounds[k + 1], sc.recovery_hold)
+        # Noticed: the structure in use turned invalid (a local model of it failed its test).
+        detection.append(next((t - start for t in range(start, bounds[k + 1]) if not valid[t]), -1))
+        # A failure (not the repair) the scheme never noticed was not recovered from: the fault stayed
+        # within the thresholds and the scheme did not adapt.
+        if k != 1 and detection[-1] < 0:
+            got = -1
         # Not recovered before the next event: the whole interval (a lower bound; full_recovery says so).
         recovery.append(got if got >= 0 else bounds[k + 1] - start)
         recovered.append(got >= 0)
-        # Noticed: the structure in use turned invalid (a local model of it failed its test).
-        detection.append(next((t - start for t in range(start, bounds[k + 1]) if not valid[t]), -1))
     metrics = {
         "detected_after_failure": detection[0], "detected_after_failure_again": detection[2],
+        "failures_noticed": int(detection[0] >= 0) + int(detection[2] >= 0),
         "recovery_after_failure": recovery[0], "recovery_after_repair": recovery[1],
         "recovery_after_failure_again": recovery[2],
         "full_recovery": int(all(recovered)),

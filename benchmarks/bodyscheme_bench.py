@@ -25,7 +25,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from machine_info import machine  # noqa: E402
@@ -38,8 +37,7 @@ HERE = Path(__file__).resolve().parent
 
 
 def stats_ms(seconds) -> dict:
-    x = 1e3 * np.asarray(seconds, float)
-    return {"median": float(np.median(x)), "p99": float(np.percentile(x, 99)), "max": float(x.max())}
+    return {k: 1e3 * v for k, v in body_scheme.percentiles(seconds).items()}
 
 
 def time_scheme(cfg, samples, noise, max_complexity: int | None) -> dict:
@@ -52,14 +50,14 @@ def time_scheme(cfg, samples, noise, max_complexity: int | None) -> dict:
     if start_empty:
         scheme.set_structure([scheme.add_model(a, b, acts) for a, b, acts in body_scheme.true_chain(nj)])
     models = scheme.n_models
-    times, true_since = [], None
+    times, is_true = [], []
     want = body_scheme.true_chain(nj)
-    for n, (q, observed) in enumerate(samples, 1):
+    for q, observed in samples:
         t0 = time.perf_counter()
         scheme.observe(q, observed)
         times.append(time.perf_counter() - t0)
-        is_true = scheme.structure_valid and body_scheme.structure_of(scheme) == want
-        true_since = (true_since or n) if is_true else None
+        is_true.append(scheme.structure_valid and body_scheme.structure_of(scheme) == want)
+    true_since = body_scheme.holds_from(is_true)
     return {"models": models, "models_at_end": scheme.n_models, "structure_is_true_chain": true_since is not None,
             "true_chain_since_sample": true_since, "observe_ms": stats_ms(times)}
 

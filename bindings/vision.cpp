@@ -117,6 +117,17 @@ Pose make_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& position,
   return p;
 }
 
+// A pose from a quaternion (w, x, y, z), MuJoCo's order, normalised here, and
+// a position; ValueError naming `name` for a non-finite or far from unit one.
+Pose pose_from_quaternion(const Eigen::Vector4d& quaternion, const Eigen::Vector3d& position, const std::string& name) {
+  const double n = quaternion.norm();
+  if (!quaternion.allFinite() || !(n > 0.5 && n < 2.0)) {
+    throw std::invalid_argument(name + ": expected a finite (w, x, y, z) of norm about 1");
+  }
+  const Eigen::Quaterniond q(quaternion[0] / n, quaternion[1] / n, quaternion[2] / n, quaternion[3] / n);
+  return make_pose(q.toRotationMatrix(), position, name);
+}
+
 }  // namespace
 
 Pose pose_arg(const py::handle& obj, const std::string& name) {
@@ -270,12 +281,7 @@ frames have x to the tag's right edge, y to its top edge, z out of its face.
       .def_static(
           "from_quaternion",
           [](const Eigen::Vector4d& quaternion, const Eigen::Vector3d& position) {
-            const double n = quaternion.norm();
-            if (!quaternion.allFinite() || !(n > 0.5 && n < 2.0)) {
-              throw std::invalid_argument("quaternion: expected a finite (w, x, y, z) of norm about 1");
-            }
-            const Eigen::Quaterniond q(quaternion[0] / n, quaternion[1] / n, quaternion[2] / n, quaternion[3] / n);
-            return make_pose(q.toRotationMatrix(), position, "pose");
+            return pose_from_quaternion(quaternion, position, "quaternion");
           },
           py::arg("quaternion"), py::arg("position"),
           "A Pose from a unit quaternion (w, x, y, z), MuJoCo's order (normalised here), and a position.")
@@ -1004,12 +1010,9 @@ the plant's lock, so the plant is not stepped while it is rendered.
             if (py::isinstance<sim::ConfigurationReport>(poses)) {
               const auto& r = poses.cast<const sim::ConfigurationReport&>();
               for (Index i = 0; i < r.marker_positions.rows(); ++i) {
-                const Eigen::Quaterniond q(r.marker_orientations(i, 0), r.marker_orientations(i, 1),
-                                           r.marker_orientations(i, 2), r.marker_orientations(i, 3));
-                Pose p;
-                p.rotation = q.normalized().toRotationMatrix();
-                p.position = r.marker_positions.row(i).transpose();
-                world.push_back(p);
+                world.push_back(pose_from_quaternion(r.marker_orientations.row(i).transpose(),
+                                                     r.marker_positions.row(i).transpose(),
+                                                     "poses.marker_orientations[" + std::to_string(i) + "]"));
               }
             } else if (py::isinstance<py::sequence>(poses) && !py::isinstance<py::str>(poses)) {
               const py::sequence seq = py::reinterpret_borrow<py::sequence>(poses);

@@ -50,7 +50,7 @@ def test_a_blocked_joint_is_detected_and_repaired():
     seen = sum(not np.isnan(e) for e in tr["error_m"][40:detected])
     assert seen <= 4, (detected, seen)
     assert sum(tr["sampled"][40:]) > 0  # new local models were sampled for the changed link
-    assert r["metrics"]["recovery_after_failure"] >= 0
+    assert r["metrics"]["recovery_after_failure"] < 90 - 40  # recovered inside the interval (not censored)
     assert r["timing"]["update_ms"]["p99"] > 0
 
 

@@ -8,6 +8,7 @@
 #include <Eigen/Cholesky>
 
 #include "myoctl/core/errors.h"
+#include "union_find.h"
 
 namespace myoctl::bodyscheme {
 namespace {
@@ -29,11 +30,6 @@ std::vector<std::vector<int>> subsets_up_to(int n, int k, int limit) {
     }
   }
   return out;
-}
-
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
 }
 
 }  // namespace
@@ -152,12 +148,10 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
     without_tree_ = 0;
     recent_.clear();
     report.tree_found = true;
+    // found->layer counts relative complexity; the report gives the models' own.
     report.layer = 0;
     for (int k : found->edges) report.layer = std::max(report.layer, model(ids[k]).complexity());
-    const auto it = std::find(memory_.begin(), memory_.end(), tree);
-    if (it != memory_.end()) memory_.erase(it);
-    memory_.push_front(tree);
-    if (static_cast<int>(memory_.size()) > config_.memory) memory_.pop_back();
+    remember(tree);
     return report;
   }
   structure_valid_ = false;
@@ -182,10 +176,9 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
 }
 
 int BodyScheme::sample_across_components() {
-  std::vector<int> parent(config_.n_parts);
-  std::iota(parent.begin(), parent.end(), 0);
+  detail::UnionFind parts(config_.n_parts);
   for (const Entry& e : pool_) {
-    if (e.model->valid()) parent[find_root(parent, e.model->from())] = find_root(parent, e.model->to());
+    if (e.model->valid()) parts.unite(e.model->from(), e.model->to());
   }
   const auto subsets = subsets_up_to(config_.n_actions, config_.max_complexity, config_.max_models);
   // A pair that still has a young model (never valid, scored on fewer than
@@ -199,7 +192,7 @@ int BodyScheme::sample_across_components() {
   int sampled = 0;
   for (int i = 0; i < config_.n_parts; ++i) {
     for (int j = i + 1; j < config_.n_parts; ++j) {
-      if (find_root(parent, i) == find_root(parent, j) || has_young_model(i, j)) continue;
+      if (parts.find(i) == parts.find(j) || has_young_model(i, j)) continue;
       std::vector<std::pair<Vector, Pose>> seen;
       for (const Sample& r : recent_) {
         if (r.observed[i] && r.observed[j]) seen.emplace_back(r.a, relative_transform(*r.observed[i], *r.observed[j]));
@@ -231,9 +224,13 @@ void BodyScheme::set_structure(const std::vector<int>& ids) {
   std::sort(sorted.begin(), sorted.end());
   tree_ = sorted;
   structure_valid_ = std::all_of(ids.begin(), ids.end(), [&](int id) { return find(id)->valid(); });
-  const auto it = std::find(memory_.begin(), memory_.end(), sorted);
+  remember(sorted);
+}
+
+void BodyScheme::remember(const std::vector<int>& tree) {
+  const auto it = std::find(memory_.begin(), memory_.end(), tree);
   if (it != memory_.end()) memory_.erase(it);
-  memory_.push_front(sorted);
+  memory_.push_front(tree);
   if (static_cast<int>(memory_.size()) > config_.memory) memory_.pop_back();
 }
 

@@ -70,7 +70,7 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
     if (static_cast<int>(test_.size()) > config_.test_window) test_.pop_front();
     scored = s;
   }
-  if (established_ && !valid() && recent_inliers_within_threshold()) {
+  if (established_ && !valid() && last_samples_all(config_.min_test, true)) {
     // Recall: the body is back in the state this frozen model describes.
     // The older test errors belong to the other state; keep the recent ones.
     while (static_cast<int>(test_.size()) > config_.min_test) test_.pop_front();
@@ -78,8 +78,7 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   const bool now_valid = valid();
   if (now_valid) established_ = true;
   if (established_ && (!now_valid || (scored && scored->outlier))) return scored;
-  train_.push_back({select(a), to_components(z)});
-  if (static_cast<int>(train_.size()) > config_.train_window) train_.pop_front();
+  push_training(a, z);
   refit();
   return scored;
 }
@@ -90,11 +89,13 @@ void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples) {
     check_pose(("samples[" + std::to_string(i) + "]").c_str(), samples[i].second);
   }
   if (samples.empty()) return;
-  for (const auto& [a, z] : samples) {
-    train_.push_back({select(a), to_components(z)});
-    if (static_cast<int>(train_.size()) > config_.train_window) train_.pop_front();
-  }
+  for (const auto& [a, z] : samples) push_training(a, z);
   refit();
+}
+
+void LocalModel::push_training(const VectorRef& a, const Pose& z) {
+  train_.push_back({select(a), to_components(z)});
+  if (static_cast<int>(train_.size()) > config_.train_window) train_.pop_front();
 }
 
 void LocalModel::refit() {
@@ -155,34 +156,21 @@ TestError LocalModel::test_error() const {
   return t;
 }
 
-bool LocalModel::recent_inliers_within_threshold() const {
-  const int k = config_.min_test;
-  if (static_cast<int>(test_.size()) < k) return false;
-  for (auto it = test_.end() - k; it != test_.end(); ++it) {
-    if (it->outlier || it->error.translation >= config_.threshold_translation() ||
-        it->error.rotation >= config_.threshold_rotation()) {
-      return false;
-    }
-  }
-  return true;
+bool LocalModel::within_thresholds(const SampleError& s) const {
+  return !s.outlier && s.error.translation < config_.threshold_translation() &&
+         s.error.rotation < config_.threshold_rotation();
 }
 
-bool LocalModel::recent_samples_beyond_threshold() const {
-  const int k = config_.change_samples;
+bool LocalModel::last_samples_all(int k, bool within) const {
   if (static_cast<int>(test_.size()) < k) return false;
-  for (auto it = test_.end() - k; it != test_.end(); ++it) {
-    if (!it->outlier && it->error.translation < config_.threshold_translation() &&
-        it->error.rotation < config_.threshold_rotation()) {
-      return false;
-    }
-  }
-  return true;
+  return std::all_of(test_.end() - k, test_.end(), [&](const SampleError& s) { return within_thresholds(s) == within; });
 }
 
 bool LocalModel::valid() const {
   const TestError t = test_error();
-  return t.n >= config_.min_test && !recent_samples_beyond_threshold() && t.inlier_fraction() >= config_.min_inlier_fraction &&
-         t.translation < config_.threshold_translation() && t.rotation < config_.threshold_rotation();
+  return t.n >= config_.min_test && !last_samples_all(config_.change_samples, false) &&
+         t.inlier_fraction() >= config_.min_inlier_fraction && t.translation < config_.threshold_translation() &&
+         t.rotation < config_.threshold_rotation();
 }
 
 double LocalModel::cost() const {

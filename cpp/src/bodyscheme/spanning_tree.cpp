@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <string>
 
 #include "myoctl/core/errors.h"
+#include "union_find.h"
 
 namespace myoctl::bodyscheme {
 namespace {
@@ -26,15 +26,6 @@ void check_edges(int n_parts, const std::vector<TreeEdge>& edges, double penalty
   }
 }
 
-// Union-find with path halving.
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
-
 // Kruskal over the edges of complexity <= max_complexity (all if negative).
 std::optional<std::vector<int>> kruskal(int n_parts, const std::vector<TreeEdge>& edges, double penalty,
                                         int max_complexity) {
@@ -44,15 +35,11 @@ std::optional<std::vector<int>> kruskal(int n_parts, const std::vector<TreeEdge>
   }
   const auto weight = [&](int i) { return edges[i].cost + penalty * edges[i].complexity; };
   std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return weight(x) < weight(y); });
-  std::vector<int> parent(n_parts);
-  std::iota(parent.begin(), parent.end(), 0);
+  detail::UnionFind parts(n_parts);
   std::vector<int> tree;
   for (int i : order) {
     if (static_cast<int>(tree.size()) == n_parts - 1) break;
-    const int ra = find_root(parent, edges[i].a), rb = find_root(parent, edges[i].b);
-    if (ra == rb) continue;
-    parent[ra] = rb;
-    tree.push_back(i);
+    if (parts.unite(edges[i].a, edges[i].b)) tree.push_back(i);
   }
   if (static_cast<int>(tree.size()) != n_parts - 1) return std::nullopt;
   return tree;

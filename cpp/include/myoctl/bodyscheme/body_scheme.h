@@ -158,6 +158,8 @@ class BodyScheme {
   void sample_all();
   int sample_across_components();
   bool remembered(int id) const;
+  // Puts `tree` (sorted model ids) first in the memory, dropping the oldest beyond `memory`.
+  void remember(const std::vector<int>& tree);
   const LocalModel* find(int id) const;
 
   BodySchemeConfig config_;

@@ -137,8 +137,11 @@ class LocalModel {
   };
   Vector select(const VectorRef& a) const;
   void check_actions(const VectorRef& a) const;
-  bool recent_inliers_within_threshold() const;
-  bool recent_samples_beyond_threshold() const;
+  void push_training(const VectorRef& a, const Pose& z);
+  // A scored sample that is an inlier predicted within both thresholds.
+  bool within_thresholds(const SampleError& s) const;
+  // The last k test samples exist and are all within (or all not within) the thresholds.
+  bool last_samples_all(int k, bool within) const;
   void refit();
 
   int from_, to_;

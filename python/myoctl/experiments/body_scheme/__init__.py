@@ -20,12 +20,12 @@ from .claims import CLAIMS, PAPER_TABLE_I, PAPER_VISIBILITY
 from .config import (BASE, FAULTS, FIG7, KINDS, NOISE_LEVELS, PRESETS, BodySchemeExperimentConfig, LearnerConfig,
                      RobotConfig, ScenarioConfig, VisionConfig, quick)
 from .figures import figures, summary
-from .run import Robot, calibrate, run, scheme_config, structure_of, true_chain
+from .run import Robot, calibrate, holds_from, percentiles, run, scheme_config, structure_of, true_chain
 
 __all__ = ["EXPERIMENT", "BodySchemeExperimentConfig", "RobotConfig", "VisionConfig", "LearnerConfig",
            "ScenarioConfig", "PRESETS", "BASE", "FIG7", "KINDS", "FAULTS", "NOISE_LEVELS", "CLAIMS",
            "PAPER_TABLE_I", "PAPER_VISIBILITY", "quick", "run", "Robot", "calibrate", "scheme_config", "structure_of",
-           "true_chain",
+           "true_chain", "holds_from", "percentiles",
            "figures", "summary"]
 
 EXPERIMENT = Experiment(

@@ -47,8 +47,9 @@ class VisionConfig(Config):
                                               doc="injected rotation noise: RMS angle of the relative rotation of "
                                                   "two markers, 1/sqrt(2) each (the paper's 3 sigma_rot = 45 deg)")
     calibration_samples: int = setting(20, unit="frames", range="[2, 10000]",
-                                       doc="babbling frames that measure the noise of the relative transforms "
-                                           "against the simulator's ground truth (not learnt from)")
+                                       doc="babbling frames that measure the noise of each link's observed "
+                                           "transform against the nominal model at the commanded action (not "
+                                           "learnt from)")
 
 
 @dataclass(frozen=True)

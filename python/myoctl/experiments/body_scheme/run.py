@@ -172,8 +172,8 @@ def scheme_config(cfg: BodySchemeExperimentConfig, n_parts: int, n_actions: int,
     loc.sigma_translation = lc.threshold_scale * noise["sigma_translation_m"]
     loc.sigma_rotation = lc.threshold_scale * noise["sigma_rotation_rad"]
     loc.lengthscale, loc.train_window, loc.test_window = lc.lengthscale, lc.train_window, lc.test_window
-    loc.min_test, loc.outlier_factor, loc.min_inlier_fraction = min(lc.min_test, lc.test_window), lc.outlier_factor, \
-        lc.min_inlier_fraction
+    loc.min_test = min(lc.min_test, lc.test_window)
+    loc.outlier_factor, loc.min_inlier_fraction = lc.outlier_factor, lc.min_inlier_fraction
     loc.change_samples = lc.change_samples
     c.local = loc
     c.validate()
@@ -194,9 +194,15 @@ def _relative_position(a, b) -> np.ndarray:
     return np.asarray(bodyscheme.relative_transform(a, b).position)
 
 
-def _percentiles(x) -> dict:
+def percentiles(x) -> dict:
+    """median, p99 and max of x."""
     x = np.asarray(x, float)
     return {"median": float(np.median(x)), "p99": float(np.percentile(x, 99)), "max": float(x.max())}
+
+
+def holds_from(flags: list):
+    """The 1-based index from which every flag to the end is true, or None."""
+    return next((n + 1 for n in range(len(flags)) if all(flags[n:])), None)
 
 
 def run_fig7(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> dict:
@@ -209,9 +215,9 @@ def run_fig7(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> dict
     test = [robot.sample() for _ in range(sc.test_points)]
     truth_ee = [_relative_position(t[0], t[ee]) for _, _, t in test]
     # The perception noise: the observed end effector (relative to the base) against the exact one.
-    seen = [(o, t) for _, o, t in test if o[0] is not None and o[ee] is not None]
-    perception = float(np.mean([np.linalg.norm(_relative_position(o[0], o[ee]) - _relative_position(t[0], t[ee]))
-                                for o, t in seen])) if seen else float("nan")
+    seen = [np.linalg.norm(_relative_position(o[0], o[ee]) - te)
+            for (_, o, _), te in zip(test, truth_ee) if o[0] is not None and o[ee] is not None]
+    perception = float(np.mean(seen)) if seen else float("nan")
 
     # The structure is given and kept: no new local models are sampled (patience beyond the run).
     fixed = scheme_config(cfg, nj + 1, nj, noise, start_empty=True)
@@ -234,9 +240,8 @@ def run_fig7(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> dict
             reached = robot.truth()
             errors.append(float(np.linalg.norm(_relative_position(reached[0], reached[ee]) - target)))
         control.append(float(np.mean(errors)))
-    below = [e < perception for e in prediction]
     # Never below the noise: one more than the samples (a lower bound), so the mean over seeds stays one.
-    beats_at = next((n + 1 for n in range(len(below)) if all(below[n:])), len(below) + 1)
+    beats_at = holds_from([e < perception for e in prediction]) or len(prediction) + 1
 
     scratch_at, scratch_ok = -1, False
     if sc.scratch_samples > 0:
@@ -248,7 +253,7 @@ def run_fig7(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> dict
             s2.observe(q, observed)
             history.append(s2.has_structure and structure_of(s2) == want)
         scratch_ok = bool(history[-1])
-        scratch_at = next((n + 1 for n in range(len(history)) if all(history[n:])), -1)
+        scratch_at = holds_from(history) or -1
     metrics = {
         "prediction_error_m": prediction, "control_error_m": control, "perception_noise_m": perception,
         "samples_to_beat_noise": beats_at,
@@ -339,7 +344,7 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
         "ee_threshold_m": theta_t, "ee_threshold_rad": theta_r,
         "healthy_ee_error_m": float(np.nanmedian(errors_t[: events[0]])) if events[0] > 0 else float("nan"),
     }
-    timing = {"update_ms": {k: 1e3 * v for k, v in _percentiles(update_s).items()}}
+    timing = {"update_ms": {k: 1e3 * v for k, v in percentiles(update_s).items()}}
     traces = {"error_m": errors_t, "error_rad": errors_r, "within": within, "last_link": last_link,
               "valid": valid, "sampled": sampled, "events": events, "theta_t": theta_t}
     return {"metrics": metrics, "timing": timing, "traces": traces}
@@ -372,6 +377,6 @@ def run(cfg: BodySchemeExperimentConfig, seed: int = 0, hooks: dict | None = Non
     out["metrics"].update({f"noise_{k}": v for k, v in noise.items()})
     out["metrics"]["visibility"] = robot.visibility
     timing = out.setdefault("timing", {})
-    timing["frame_ms"] = {k: 1e3 * v for k, v in _percentiles(robot.frame_seconds).items()}
+    timing["frame_ms"] = {k: 1e3 * v for k, v in percentiles(robot.frame_seconds).items()}
     timing["run"] = time.perf_counter() - t0
     return out

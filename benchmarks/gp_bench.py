@@ -15,6 +15,12 @@ One run measures, on the same machine:
   pass over the stored packed inverse (N(N+1)/2 doubles) and of one read pass
   over a dense N×N matrix;
 - ``LocalGPSet`` update and predict with 25 models of 1,500 points;
+- mean-only prediction (issue 17): ``predict_mean_into`` against
+  ``predict_into`` (mean + variance) for an exact ``GaussianProcess`` at
+  N = 2,000, ``IncrementalGP`` at N = 1,500 in both modes (plain Cholesky
+  mode keeps no α, so its mean still needs the forward solve), a
+  ``LocalGPSet`` of 25 models × 400 points and ``SSGPR`` with 200 features
+  (``--only mean_only`` runs this section alone);
 - drift: both modes at N = 500 over 20,000 updates, with no refactoring at all
   and with the default refactoring, against an exact GP on the same points,
   in the speed table's setting and on an ill-conditioned robot-like stream
@@ -39,7 +45,7 @@ Targets (issue 3): add at N = 1500 within 2× of the memory-traffic bound of one
 pass over the stored inverse (~2 ms here), >= 20× faster than the refit at
 N = 1500, predict (mean + var) at N = 1500 under 1 ms.
 
-Usage: gp_bench.py [--quick] [--output PATH] [--only sliding_window]
+Usage: gp_bench.py [--quick] [--output PATH] [--only sliding_window|mean_only]
 """
 from __future__ import annotations
 
@@ -166,6 +172,51 @@ def local_set(n_models, n_points, n_pred, calls, rng):
     return {"n_models": n_models, "points_per_model": n_points, "n_pred": n_pred, "fill_s": fill,
             "median_closeness_of_blended_models": np.median(w[:, :n_pred], axis=0).tolist(),
             "update": stats(update), "predict": stats(predict)}
+
+
+def mean_only(n_exact, n_online, n_models, n_points, n_features, calls, rng):
+    """Per-call time of a prediction with and without the variance, for every
+    GP model, on the speed table's data (D = 20, M = 12)."""
+    X, Y = data(max(n_exact, n_online, n_models * n_points) + calls, rng)
+    Q = X[-calls:] + 0.1 * rng.standard_normal((calls, D))
+    rows = []
+
+    def row(name, n, model, timer):
+        full = stats(timer(model, Q, True))
+        mean = stats(timer(model, Q, False))
+        rows.append({"model": name, "N": n, "with_variance": full, "mean_only": mean,
+                     "speedup": full["median_ms"] / mean["median_ms"]})
+
+    exact = gp.GaussianProcess(kernel())
+    exact.fit(X[:n_exact], Y[:n_exact])
+    row("GaussianProcess", n_exact, exact, _bench.time_gp_predict)
+    for mode in ("inverse", "cholesky"):
+        for drop in ("oldest", "least_change"):
+            g = gp.IncrementalGP(kernel(), max_points=n_online, n_outputs=M, mode=mode, drop=drop, refactor_every=0)
+            g.fit(X[:n_online], Y[:n_online])
+            row(f"IncrementalGP {mode}/{drop}", n_online, g, _bench.time_predict)
+    s = gp.LocalGPSet(kernel(), max_models=n_models, max_points_per_model=n_points, min_closeness=0.5, n_pred=2,
+                      n_outputs=M, refactor_every=0)
+    centres = np.zeros((n_models, D))
+    centres[:, 0] = 2.0 * LENGTHSCALE * np.arange(n_models)
+    for _ in range(n_points):
+        Xc = centres + 0.8 * rng.uniform(-1, 1, size=(n_models, D))
+        s.update_sequence(Xc, np.sin(Xc[:, :M]))
+    Qs = centres[rng.integers(n_models, size=calls)] + 0.8 * rng.uniform(-1, 1, size=(calls, D))
+    full, mean = stats(_bench.time_predict(s, Qs, True)), stats(_bench.time_predict(s, Qs, False))
+    rows.append({"model": "LocalGPSet (n_pred 2)", "N": f"{n_models} x {n_points}", "with_variance": full,
+                 "mean_only": mean, "speedup": full["median_ms"] / mean["median_ms"]})
+    sparse = gp.SSGPR(n_features, kernel(), n_outputs=M)
+    sparse.update_sequence(X[:n_online], Y[:n_online])
+    row("SSGPR", f"F = {n_features}", sparse, _bench.time_predict)
+    return rows
+
+
+def print_mean_only(rows):
+    print(f"\n{'mean-only prediction':<34} {'N':>10} {'with variance':>14} {'mean only':>10} {'speedup':>8}")
+    for r in rows:
+        print(f"{r['model']:<34} {str(r['N']):>10} {r['with_variance']['median_ms']:>11.4f} ms "
+              f"{r['mean_only']['median_ms']:>7.4f} ms {r['speedup']:>7.1f}x")
 
 
 def trajectory(n, d, m, rng):
@@ -367,7 +418,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="tiny sizes (a smoke run for the test suite)")
     ap.add_argument("--output", type=Path, default=HERE / "results" / "gp.json")
-    ap.add_argument("--only", choices=("sliding_window",),
+    ap.add_argument("--only", choices=("sliding_window", "mean_only"),
                     help="run this section only and replace it in the existing --output (other sections kept)")
     args = ap.parse_args(argv)
     rng = np.random.default_rng(0)
@@ -377,11 +428,23 @@ def main(argv=None):
         local = dict(n_models=3, n_points=40, n_pred=2, calls=10)
         drift_setting = dict(n=60, updates=200, every=100)
         sliding_setting = dict(n=60, updates=300)
+        mean_setting = dict(n_exact=80, n_online=60, n_models=3, n_points=20, n_features=20, calls=10)
     else:
         sizes, calls, refit_repeats = (100, 400, 800, 1500, 3000), 60, 3
         local = dict(n_models=25, n_points=1500, n_pred=2, calls=200)
         drift_setting = dict(n=500, updates=20000, every=2000)
         sliding_setting = dict(n=1000, updates=20000)
+        mean_setting = dict(n_exact=2000, n_online=1500, n_models=25, n_points=400, n_features=200, calls=200)
+    if args.only == "mean_only":
+        info = machine()
+        rows = mean_only(rng=np.random.default_rng(17), **mean_setting)
+        result = json.loads(args.output.read_text()) if args.output.exists() else {}
+        result["mean_only"] = {"machine": info, "rows": rows, "setting": mean_setting}
+        result["mean_only"]["machine"]["load_average_end"] = list(os.getloadavg())
+        write_json(args.output, result)
+        print_mean_only(rows)
+        print(f"\nwrote the mean_only section of {args.output} in {time.perf_counter() - t_start:.0f} s")
+        return result
     if args.only == "sliding_window":
         # Its own seed, so that the section gives the same data alone or in a full run.
         info = machine()  # before the run: its load average is the load the run started in
@@ -411,11 +474,13 @@ def main(argv=None):
                                "scenarios": DRIFT_SCENARIOS}
     result["drift"] = drift(rng=rng, **drift_setting)
     result["sliding_window"] = sliding_window(rng=np.random.default_rng(13), **sliding_setting)
+    result["mean_only"] = {"rows": mean_only(rng=np.random.default_rng(17), **mean_setting), "setting": mean_setting}
     result["machine"]["load_average_end"] = list(os.getloadavg())
     result["run_seconds"] = time.perf_counter() - t_start
     write_json(args.output, result)
     print_table(result)
     print_sliding(result["sliding_window"])
+    print_mean_only(result["mean_only"]["rows"])
     print(f"\nwrote {args.output} in {result['run_seconds']:.0f} s")
     return result
 

@@ -59,6 +59,30 @@ class Pacer {
   Index i_ = 0;
 };
 
+// Seconds of each prediction of `model` (an OnlineRegressor, or a
+// GaussianProcess with its own workspace) at the rows of X, the mean alone
+// when with_variance is false; the GIL is released.
+template <class Model>
+Vector time_predictions(Model& model, const MatrixRef& X, bool with_variance) {
+  check_shape("X", X, -1, model.n_inputs());
+  Vector t(X.rows()), x(X.cols()), mean(model.n_outputs());
+  double sink = 0.0;
+  py::gil_scoped_release release;
+  for (Index i = 0; i < X.rows(); ++i) {
+    x = X.row(i).transpose();
+    Timer timer;
+    if (with_variance) {
+      sink += model.predict_into(x, mean);
+    } else {
+      model.predict_mean_into(x, mean);
+    }
+    t[i] = timer.seconds();
+    sink += mean[0];
+  }
+  t[0] += 0.0 * sink;
+  return t;
+}
+
 void bind_gp_timing(py::module_& m) {
   m.def(
       "memory_pass",
@@ -126,21 +150,18 @@ void bind_gp_timing(py::module_& m) {
 
   m.def(
       "time_predict",
-      [](OnlineRegressor& model, const MatrixRef& X) {
-        check_shape("X", X, -1, model.n_inputs());
-        Vector t(X.rows()), x(X.cols()), mean(model.n_outputs());
-        double sink = 0.0;
-        py::gil_scoped_release release;
-        for (Index i = 0; i < X.rows(); ++i) {
-          x = X.row(i).transpose();
-          Timer timer;
-          sink += model.predict_into(x, mean);
-          t[i] = timer.seconds();
-        }
-        t[0] += 0.0 * sink;
-        return t;
+      [](OnlineRegressor& model, const MatrixRef& X, bool with_variance) {
+        return time_predictions(model, X, with_variance);
       },
-      "model"_a, "X"_a, "Seconds of each allocation-free prediction (mean and variance).");
+      "model"_a, "X"_a, "with_variance"_a = true,
+      "Seconds of each allocation-free prediction: predict_into (mean and variance), or predict_mean_into with "
+      "with_variance=False.");
+  m.def(
+      "time_gp_predict",
+      [](GaussianProcess& g, const MatrixRef& X, bool with_variance) {
+        return time_predictions(g, X, with_variance);
+      },
+      "gp"_a, "X"_a, "with_variance"_a = true, "time_predict for a fitted GaussianProcess (its own workspace).");
 
   m.def(
       "time_refit",

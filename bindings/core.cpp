@@ -124,6 +124,13 @@ void bind_core(py::module_& m) {
     }
   });
 
+  // Registered after the translator above, so it is tried first.
+  py::register_exception<StateError>(m, "StateError", PyExc_RuntimeError);
+  m.attr("StateError").attr("__doc__") =
+      "A call the object is not ready for: a model used before it is fitted or holds any data, a stage-bound call "
+      "in the wrong stage (e.g. GaussianProcess.predict before fit). The caller's call order, not a failure of the "
+      "library: the message says what to call first. A RuntimeError.";
+
   m.def("version", &myoctl::version, "The library version, equal to myoctl.__version__.");
 
   py::class_<Prediction>(m, "Prediction", "Predictive distribution at one query point.")
@@ -149,6 +156,9 @@ void bind_core(py::module_& m) {
            "fails while learned raises naming it (see each class for whether the earlier rows are undone).")
       .def("predict", locked<Gil::kKeep>(&OnlineRegressor::predict), py::arg("x"),
            "Prediction at x (n_inputs,): (mean (n_outputs,), variance).")
+      .def("predict_mean", locked<Gil::kKeep>(&OnlineRegressor::predict_mean), py::arg("x"),
+           "The mean of predict(x) alone (n_outputs,), skipping the variance where it costs more than the mean "
+           "(the GP family; see each class). For a recurrent model (PCESN) the same stream step as predict.")
       .def("save", locked<Gil::kKeep>(&OnlineRegressor::save), py::arg("path"));
 
   m.def(

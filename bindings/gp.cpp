@@ -54,17 +54,35 @@ Prediction
     ``mean`` (n_outputs,) and ``variance`` (float, >= variance_floor);
     unpacks as ``mean, var = model.predict(x)``.)";
 
+const char* kPredictMeanDoc = R"(Predictive mean alone at one input, skipping the variance.
+
+What a controller that does not use the variance needs: the variance costs
+O(N²) per (local) model, the mean O(N (D + M)) (an exact GP at N = 2,000:
+benchmarks/gp_bench.py, mean_only). Equal to ``predict(x).mean`` up to
+rounding.
+
+Parameters
+----------
+x : (n_inputs,) array_like
+
+Returns
+-------
+(n_outputs,) ndarray)";
+
 const char* kPredictBatchDoc = R"(Predictions at many inputs.
 
 Parameters
 ----------
 X : (N, n_inputs) array_like
+return_variance : bool, default True
+    False returns the means alone and skips the variances' cost (see
+    predict_mean).
 
 Returns
 -------
 mean : (N, n_outputs) ndarray
 var : (N,) ndarray
-    Latent variances, >= variance_floor.)";
+    Latent variances, >= variance_floor; only with return_variance.)";
 
 // ---- per-object reader/writer locks ------------------------------------------
 
@@ -124,18 +142,30 @@ auto write_method(R (T::*f)(Args...)) {
 
 // Means (Nq×M) and variances (Nq) of a const model with
 // predict_into(x, mean, ws), with one workspace for the call.
+// With with_variance false, the means alone (predict_mean_into) and an
+// empty variance vector.
 template <typename Model>
-std::pair<Matrix, Vector> predict_rows(const Model& model, const MatrixRef& X) {
+std::pair<Matrix, Vector> predict_rows(const Model& model, const MatrixRef& X, bool with_variance) {
   check_shape("X", X, -1, model.n_inputs());
   auto ws = model.make_workspace();
   Matrix mean(X.rows(), model.n_outputs());
-  Vector var(X.rows()), m(model.n_outputs()), x(X.cols());
+  Vector var(with_variance ? X.rows() : 0), m(model.n_outputs()), x(X.cols());
   for (Index i = 0; i < X.rows(); ++i) {
     x = X.row(i).transpose();
-    var[i] = model.predict_into(x, m, ws);
+    if (with_variance) {
+      var[i] = model.predict_into(x, m, ws);
+    } else {
+      model.predict_mean_into(x, m, ws);
+    }
     mean.row(i) = m.transpose();
   }
   return {std::move(mean), std::move(var)};
+}
+
+// predict_batch's result: (means, variances), or the means alone.
+py::object batch_result(std::pair<Matrix, Vector> rows, bool return_variance) {
+  if (!return_variance) return py::cast(std::move(rows.first));
+  return py::make_tuple(std::move(rows.first), std::move(rows.second));
 }
 
 // A read-only view of a model owned by another Python object (a local model
@@ -196,12 +226,26 @@ void def_predictions(Class& cls) {
          },
          "x"_a, kPredictDoc)
       .def(
-          "predict_batch",
-          [](py::object self, const MatrixRef& X) {
+          "predict_mean",
+          [](py::object self, const VectorRef& x) {
             const T& t = self.cast<const T&>();
-            return reading(owner_of(self, t), [&] { return predict_rows(model_of(t), X); });
+            const auto& model = model_of(t);
+            return reading(owner_of(self, t), [&] {
+              Vector mean(model.n_outputs());
+              auto ws = model.make_workspace();
+              model.predict_mean_into(x, mean, ws);
+              return mean;
+            });
           },
-          "X"_a, kPredictBatchDoc);
+          "x"_a, kPredictMeanDoc)
+      .def(
+          "predict_batch",
+          [](py::object self, const MatrixRef& X, bool return_variance) {
+            const T& t = self.cast<const T&>();
+            return batch_result(reading(owner_of(self, t), [&] { return predict_rows(model_of(t), X, return_variance); }),
+                                return_variance);
+          },
+          "X"_a, "return_variance"_a = true, kPredictBatchDoc);
 }
 
 // The read-only interface of an IncrementalGP, bound on the model and on a
@@ -401,7 +445,15 @@ reads run in parallel without the GIL; fit waits for them and runs alone.)")
       .def("fit", write_method(&GaussianProcess::fit), "X"_a, "Y"_a,
            R"(Fit on X (N, D) and Y (N, M) or (N,). O(N³).)")
       .def("predict", read_method(&GaussianProcess::predict), "x"_a, kPredictDoc)
-      .def("predict_batch", read_method(&GaussianProcess::predict_batch), "X"_a, kPredictBatchDoc)
+      .def("predict_mean", read_method(&GaussianProcess::predict_mean), "x"_a, kPredictMeanDoc)
+      .def(
+          "predict_batch",
+          [](py::object self, const MatrixRef& X, bool return_variance) -> py::object {
+            const GaussianProcess& g = self.cast<const GaussianProcess&>();
+            if (!return_variance) return py::cast(reading(self, [&] { return g.predict_mean_batch(X); }));
+            return batch_result(reading(self, [&] { return g.predict_batch(X); }), true);
+          },
+          "X"_a, "return_variance"_a = true, kPredictBatchDoc)
       .def(
           "predict_with_grad",
           [](py::object self, const VectorRef& x) {

@@ -12,7 +12,7 @@ from __future__ import annotations
 import os as _os
 
 from . import _core
-from ._core import load_regressor, make_regressor, registered_regressors
+from ._core import StateError, load_regressor, make_regressor, registered_regressors
 
 __version__: str = _core.version()
 
@@ -40,4 +40,5 @@ __all__ = [
     "make_regressor",
     "load_regressor",
     "registered_regressors",
+    "StateError",
 ]

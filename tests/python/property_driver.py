@@ -38,7 +38,11 @@ from hypothesis import strategies as st
 import myoctl  # noqa: F401  (adds the bundled model directory)
 from myoctl import _core
 
-ALLOWED_ERRORS = (ValueError, OSError, MemoryError, TypeError)
+# The errors a hostile caller may get: a bad argument, a bad file, too much
+# memory asked for, a wrong type, and a call the object is not ready for
+# (StateError: a model used before fit; a RuntimeError of its own, so any
+# other RuntimeError is still a finding).
+ALLOWED_ERRORS = (ValueError, OSError, MemoryError, TypeError, _core.StateError)
 
 # Seconds one call may take before the child dumps its stack and exits: a
 # hang is a finding too (reported with the call that hung).

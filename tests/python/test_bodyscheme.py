@@ -15,7 +15,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import planar_chain  # noqa: E402  (beside this file)
 from threads_util import in_threads  # noqa: E402
 
-from myoctl import bodyscheme as bs  # noqa: E402
+from myoctl import StateError, bodyscheme as bs  # noqa: E402
 from myoctl.vision import Pose  # noqa: E402
 
 
@@ -104,7 +104,7 @@ def test_rejects_bad_arguments_by_name():
         scheme.observe(np.zeros(2), [{"rotation": 2 * np.eye(3), "position": np.zeros(3)}, None, None])
     with pytest.raises(ValueError, match="a:"):
         scheme.observe(np.array([0.0, np.nan]), [None] * 3)
-    with pytest.raises(RuntimeError, match="no structure"):
+    with pytest.raises(StateError, match="no structure"):
         scheme.predict(np.zeros(2))
     bad = config()
     bad.max_complexity = 3

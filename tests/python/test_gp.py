@@ -280,7 +280,7 @@ def test_bad_input_is_a_value_error_naming_the_argument():
     with pytest.raises(ValueError, match="n_pred"):
         gp.LocalGPSet(k, max_models=2, n_pred=3)
     e = gp.GaussianProcess(k)
-    with pytest.raises(RuntimeError, match="call fit first"):
+    with pytest.raises(myoctl.StateError, match="call fit first"):
         e.predict([0.0, 0.0])
     with pytest.raises(ValueError, match="Y: wrong shape"):
         e.fit(np.zeros((4, 2)), np.zeros((3, 1)))
@@ -559,3 +559,30 @@ def test_inverse_mode_at_low_noise_warns_and_a_1d_matrix_argument_is_explained()
     g = gp.IncrementalGP(gp.SEKernel(np.ones(3)), 10)
     with pytest.raises(ValueError, match=r"got \(2, 1\) \(a 1-D array of length 2 is read as one column"):
         g.fit(np.ones(2), np.ones((2, 1)))
+
+
+def test_mean_only_predictions_match_the_full_ones_and_a_numpy_gp():
+    """predict_mean / predict_batch(return_variance=False) of every GP model:
+    the means of the full prediction, which for the exact GP is a dense numpy
+    solve; a local model's view has them too."""
+    kernel = gp.SEKernel([0.5, 0.7], 1.2, 1e-2)
+    X, Y = smooth_data(150, 2, 2, 31)
+    Xq = np.random.default_rng(32).uniform(-1.2, 1.2, size=(25, 2))
+    exact = gp.GaussianProcess(kernel)
+    exact.fit(X, Y)
+    online = [gp.IncrementalGP(kernel, 100, 2), gp.IncrementalGP(kernel, 100, 2, mode="cholesky"),
+              gp.LocalGPSet(kernel, max_models=6, max_points_per_model=40, min_closeness=0.5, n_pred=2, n_outputs=2),
+              gp.SSGPR(50, kernel, n_outputs=2)]
+    for model in online:
+        for x, y in zip(X, Y):
+            model.update(x, y)
+    reference, _ = exact_numpy(kernel, X, Y, Xq)
+    np.testing.assert_allclose(exact.predict_batch(Xq, return_variance=False), reference, rtol=1e-8, atol=1e-10)
+    for model in [exact, *online, online[2].model(0)]:
+        means, _ = model.predict_batch(Xq)
+        only = model.predict_batch(Xq, return_variance=False)
+        assert isinstance(only, np.ndarray) and only.shape == (25, 2)
+        np.testing.assert_allclose(only, means, rtol=1e-9, atol=1e-12, err_msg=type(model).__name__)
+        np.testing.assert_allclose(model.predict_mean(Xq[3]), means[3], rtol=1e-9, atol=1e-12)
+        with pytest.raises(ValueError, match="x"):
+            model.predict_mean(np.ones(3))

@@ -104,3 +104,27 @@ def test_soak_benchmark_smoke_run_has_no_nan_and_no_drift(tmp_path):
         assert row["update_ms"]["median"] > 0 and row["update_ms"]["max"] >= row["update_ms"]["p99.9"], name
     assert {row["learner"] for row in result["settings"] if row["drift"] is not None} >= {
         "bayesian_linear_regression", "pcesn", "incremental_gp", "local_gp_set", "ssgpr"}
+
+
+
+@pytest.mark.parametrize("name", myoctl.registered_regressors())
+def test_predict_then_update_on_the_same_sample_equals_the_reference_loop(name, tmp_path):
+    """The natural control loop (predict to act, then learn from the same
+    sample) leaves every registered learner exactly where update alone does;
+    where update returns the prediction it made before learning (PCESN), that
+    equals predict's, bit for bit. Without the fix a PCESN stepped its
+    reservoir twice per sample."""
+    rng = np.random.default_rng(21)
+    U, Y = rng.normal(size=(120, 3)), rng.normal(size=(120, 2))
+    U[60] = U[59]  # an input that repeats (a robot at rest) is still a new sample
+    natural, reference = myoctl.make_regressor(name, 3, 2), myoctl.make_regressor(name, 3, 2)
+    for t, (u, y) in enumerate(zip(U, Y)):
+        # Both predictions, with and without the variance, take the step.
+        predicted = natural.predict(u).mean if t % 2 else natural.predict_mean(u)
+        natural.update(u, y)
+        prior = reference.update(u, y)
+        if prior is not None:
+            np.testing.assert_array_equal(predicted, prior.mean, err_msg=f"{name}, sample {t}")
+    natural.save(str(tmp_path / "natural.bin"))
+    reference.save(str(tmp_path / "reference.bin"))
+    assert (tmp_path / "natural.bin").read_bytes() == (tmp_path / "reference.bin").read_bytes(), name

@@ -78,3 +78,20 @@ def test_builtin_job_writes_result_and_figure(tmp_path):
     for name, disp in result["metrics"]["displacement_m"].items():
         assert 0.03 < max(disp) < 0.5, name
     assert (tmp_path / "hand_positions.png").stat().st_size > 1000
+
+
+def test_a_call_the_object_is_not_ready_for_is_a_state_error():
+    """One exception class for call-order errors (a model used before it is
+    fitted or holds data), a RuntimeError so that older handlers still catch
+    it, and apart from RuntimeErrors that signal a failure."""
+    assert issubclass(myoctl.StateError, RuntimeError) and "StateError" in myoctl.__all__
+    from myoctl import gp, reservoir
+
+    calls = {
+        "call fit first": lambda: gp.GaussianProcess(gp.SEKernel(np.ones(2))).predict_mean(np.zeros(2)),
+        "not fitted": lambda: reservoir.RidgeReadout(3, 1).predict(np.ones((2, 3))),
+        "no point stored": lambda: gp.IncrementalGP(gp.SEKernel(np.ones(2)), 10, 1).drop_index(),
+    }
+    for message, call in calls.items():
+        with pytest.raises(myoctl.StateError, match=message):
+            call()

@@ -41,17 +41,6 @@ GP_CORE = "fixed on branch gp-core"
 NOBODY = "reported to the lead, no branch fixes it yet"
 KNOWN: dict[str, str] = {
     "gp.Kernel.gram_grad_log_params": f"issue 13: kernel input width unchecked, NaN gradient for a (2,) input; {GP_CORE}",
-    "gp.GaussianProcess.log_marginal_likelihood": f"issue 13: RuntimeError 'call fit first'; {NOBODY}",
-    "gp.GaussianProcess.log_marginal_likelihood_grad": f"issue 13: RuntimeError 'call fit first'; {NOBODY}",
-    "gp.GaussianProcess.predict": f"issue 13: RuntimeError 'call fit first'; {NOBODY}",
-    "gp.GaussianProcess.predict_batch": f"issue 13: RuntimeError 'call fit first'; {NOBODY}",
-    "gp.GaussianProcess.predict_with_grad": f"issue 13: RuntimeError 'call fit first'; {NOBODY}",
-    "gp.GaussianProcess.save": f"issue 13: RuntimeError 'call fit first'; {NOBODY}",
-    "sequence:gp.GaussianProcess": f"issue 13: RuntimeError 'call fit first' from save; {NOBODY}",
-    "reservoir.RidgeReadout.predict": f"issue 13: RuntimeError 'not fitted'; {NOBODY}",
-    "sequence:reservoir.RidgeReadout": f"issue 13: RuntimeError 'not fitted' from predict; {NOBODY}",
-    "gp.IncrementalGP.drop_index": f"issue 13: RuntimeError 'no point stored'; {NOBODY}",
-    "control.GoalBabbling.track_step": f"issue 13: RuntimeError 'still learning'; {NOBODY}",
     "control.GoalBabbling.fit_log_marginal_likelihood": f"issue 13: NaN before the fit; {NOBODY}",
     "control.GoalBabbling.fit_seconds": f"issue 13: NaN before the fit; {NOBODY}",
     "control.GoalBabbling.fit_wait_seconds": f"issue 13: NaN before the fit; {NOBODY}",

@@ -242,7 +242,7 @@ def test_ridge_readout_matches_scikit_learn():
 
 def test_ridge_readout_predict_before_fit_raises_not_fitted():
     ridge = RidgeReadout(3, 1)
-    with pytest.raises(RuntimeError, match="not fitted"):
+    with pytest.raises(_core.StateError, match="not fitted"):
         ridge.predict(np.ones((2, 3)))
 
 

@@ -246,7 +246,7 @@ std::vector<StructureEdge> BodyScheme::structure() const {
 std::vector<Pose> BodyScheme::predict(const VectorRef& a) const {
   check_size("a", a.size(), config_.n_actions);
   check_finite("a", a);
-  if (tree_.empty()) throw std::logic_error("BodyScheme::predict: no structure has been found yet");
+  if (tree_.empty()) throw StateError("BodyScheme::predict: no structure has been found yet");
   std::vector<std::optional<Pose>> pose(config_.n_parts);
   pose[config_.root] = Pose{};
   // A tree of n parts: n - 1 passes over its edges place every part.

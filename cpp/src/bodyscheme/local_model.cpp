@@ -125,7 +125,7 @@ void LocalModel::refit() {
 
 Pose LocalModel::predict(const VectorRef& a) const {
   check_actions(a);
-  if (!trained()) throw std::logic_error("LocalModel::predict: the model has no sample yet");
+  if (!trained()) throw StateError("LocalModel::predict: the model has no sample yet");
   Eigen::Matrix<double, 12, 1> c = mean_;
   if (complexity() > 0) {
     const Vector x = select(a);

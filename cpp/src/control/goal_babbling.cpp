@@ -183,7 +183,7 @@ void GoalBabbling::configure(FitDone done) {
 }
 
 const Vector& GoalBabbling::learn_step(const MatrixRef& sensors, const VectorRef& position) {
-  if (stage_ == BabblingStage::kTrack) throw std::logic_error("GoalBabbling::learn_step: learning is over; use track_step");
+  if (stage_ == BabblingStage::kTrack) throw StateError("GoalBabbling::learn_step: learning is over; use track_step");
   learner_.observe(sensors, position);
   check_observed(position);
   ++step_;
@@ -264,7 +264,7 @@ const Vector& GoalBabbling::learn_step(const MatrixRef& sensors, const VectorRef
 
 const Vector& GoalBabbling::track_step(const MatrixRef& sensors, const VectorRef& position, const VectorRef& goal) {
   if (stage_ != BabblingStage::kTrack) {
-    throw std::logic_error("GoalBabbling::track_step: still learning (stage " + to_string(stage_) + ")");
+    throw StateError("GoalBabbling::track_step: still learning (stage " + to_string(stage_) + ")");
   }
   learner_.observe(sensors, position);
   check_observed(position);

@@ -142,7 +142,7 @@ bool TrackingLearner::learn() {
 }
 
 void TrackingLearner::learn_pair(const VectorRef& x, const VectorRef& u) {
-  if (!gps_) throw std::logic_error("TrackingLearner::learn_pair: configure_gp() has not been called");
+  if (!gps_) throw StateError("TrackingLearner::learn_pair: configure_gp() has not been called");
   check_size("u", u.size(), n_commands());
   u_buf_ = u - offset_;
   gps_->update(x, u_buf_);
@@ -223,7 +223,7 @@ void TrackingLearner::configure_gp(const gp::Kernel& kernel, const VectorRef& co
 }
 
 const gp::LocalGPSet& TrackingLearner::gps() const {
-  if (!gps_) throw std::logic_error("TrackingLearner::gps: configure_gp() has not been called");
+  if (!gps_) throw StateError("TrackingLearner::gps: configure_gp() has not been called");
   return *gps_;
 }
 

@@ -50,6 +50,12 @@ Prediction OnlineRegressor::predict(const VectorRef& x) {
   return p;
 }
 
+Vector OnlineRegressor::predict_mean(const VectorRef& x) {
+  Vector mean(n_outputs());
+  predict_mean_into(x, mean);
+  return mean;
+}
+
 void OnlineRegressor::update_sequence(const MatrixRef& X, const MatrixRef& Y) {
   check_shape("X", X, -1, n_inputs());
   check_shape("Y", Y, X.rows(), n_outputs());

@@ -52,7 +52,7 @@ void GaussianProcess::fit(const MatrixRef& X, const MatrixRef& Y) {
 }
 
 void GaussianProcess::require_fitted(const char* what) const {
-  if (n_ == 0) throw std::logic_error(std::string("GaussianProcess.") + what + ": call fit first");
+  if (n_ == 0) throw StateError(std::string("GaussianProcess.") + what + ": call fit first");
 }
 
 GaussianProcess::Workspace GaussianProcess::make_workspace() const {
@@ -65,12 +65,38 @@ void GaussianProcess::check_workspace(const Workspace& ws) const {
   }
 }
 
-double GaussianProcess::predict_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const {
-  require_fitted("predict");
+void GaussianProcess::check_prediction(const char* what, const VectorRef& x, const Eigen::Ref<Vector>& mean,
+                                       const Workspace& ws) const {
+  require_fitted(what);
   check_size("x", x.size(), X_.cols());
   check_finite("x", x);
   check_size("mean", mean.size(), alpha_.cols());
   check_workspace(ws);
+}
+
+void GaussianProcess::predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const {
+  check_prediction("predict_mean", x, mean, ws);
+  kernel_->cross(x, X_, ws.k);
+  mean.noalias() = alpha_.transpose() * ws.k;
+}
+
+Vector GaussianProcess::predict_mean(const VectorRef& x) const {
+  require_fitted("predict_mean");
+  Vector mean(alpha_.cols());
+  Workspace ws = make_workspace();
+  predict_mean_into(x, mean, ws);
+  return mean;
+}
+
+Matrix GaussianProcess::predict_mean_batch(const MatrixRef& Xq) const {
+  require_fitted("predict_mean_batch");
+  check_shape("X", Xq, -1, X_.cols());
+  check_finite("X", Xq);
+  return kernel_->cross_matrix(Xq, X_) * alpha_;
+}
+
+double GaussianProcess::predict_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const {
+  check_prediction("predict", x, mean, ws);
   kernel_->cross(x, X_, ws.k);
   mean.noalias() = alpha_.transpose() * ws.k;
   ws.v = ws.k;

@@ -129,13 +129,27 @@ void IncrementalGP::update(const VectorRef& x, const VectorRef& y) {
   }
 }
 
-double IncrementalGP::predict_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const {
+void IncrementalGP::check_prediction(const VectorRef& x, const Eigen::Ref<Vector>& mean, const Workspace& ws) const {
   check_size("x", x.size(), D_);
   check_finite("x", x);
   check_size("mean", mean.size(), M_);
   if (ws.k.size() != C_ || ws.v.size() != C_) {
     throw_argument_error("ws", "was not made by make_workspace() of a model with max_points = " + std::to_string(C_));
   }
+}
+
+void IncrementalGP::predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const {
+  check_prediction(x, mean, ws);
+  if (n_ == 0) {
+    mean.setZero();
+    return;
+  }
+  kernel_->cross(x, X_.topRows(n_), ws.k.head(n_));
+  strategy_->mean(*this, mean, ws);
+}
+
+double IncrementalGP::predict_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const {
+  check_prediction(x, mean, ws);
   const Index n = n_;
   const double prior = kernel_->self(x);
   if (n == 0) {
@@ -325,7 +339,7 @@ void IncrementalGP::fit(const MatrixRef& X, const MatrixRef& Y) {
 // ---- drop policy --------------------------------------------------------------------
 
 Index IncrementalGP::drop_index() const {
-  if (n_ == 0) throw std::logic_error("IncrementalGP.drop_index: no point stored");
+  if (n_ == 0) throw StateError("IncrementalGP.drop_index: no point stored");
   if (settings_.drop == DropPolicy::kOldest) {
     Index best = 0;
     for (Index s = 1; s < n_; ++s) {

@@ -28,6 +28,19 @@ class IncrementalGP::CholeskyStrategy final : public IncrementalGP::Strategy {
     return ws.v.head(n).squaredNorm();
   }
 
+  // α = K_y⁻¹ Y is kept only for the drop score; without it the mean is
+  // βᵀ(L⁻¹k*), one forward solve.
+  void mean(const IncrementalGP& g, Eigen::Ref<Vector> mean, Workspace& ws) const override {
+    const Index n = g.n_;
+    if (g.scores_) {
+      mean.noalias() = g.alpha_.topRows(n).transpose() * ws.k.head(n);
+      return;
+    }
+    ws.v.head(n) = ws.k.head(n);
+    g.S_.solve_lower_in_place(n, ws.v);
+    mean.noalias() = g.beta_.topRows(n).transpose() * ws.v.head(n);
+  }
+
   void add(IncrementalGP& g, const VectorRef& x, const VectorRef& y) const override {
     const Index n = g.n_;
     const double kappa = g.kernel_->self(x) + g.kernel_->noise_var();

@@ -27,6 +27,10 @@ class IncrementalGP::InverseStrategy final : public IncrementalGP::Strategy {
     return quad;
   }
 
+  void mean(const IncrementalGP& g, Eigen::Ref<Vector> mean, Workspace& ws) const override {
+    mean.noalias() = g.alpha_.topRows(g.n_).transpose() * ws.k.head(g.n_);
+  }
+
   void add(IncrementalGP& g, const VectorRef& x, const VectorRef& y) const override {
     const Index n = g.n_;
     const double kappa = g.kernel_->self(x) + g.kernel_->noise_var();

@@ -51,6 +51,9 @@ class IncrementalGP::Strategy {
   // returns the variance the data explain, k*ᵀ K_y⁻¹ k* (the latent variance
   // is k** minus it). No allocation.
   virtual double explain(const IncrementalGP& g, Eigen::Ref<Vector> mean, Workspace& ws) const = 0;
+  // The mean of explain() alone (same precondition), as cheaply as the
+  // mode's factors allow. No allocation.
+  virtual void mean(const IncrementalGP& g, Eigen::Ref<Vector> mean, Workspace& ws) const = 0;
   // Appends (x, y) at position g.n_ (checked, not full) to the
   // factorisation and to X_, Y_; the caller updates the maps and n_.
   virtual void add(IncrementalGP& g, const VectorRef& x, const VectorRef& y) const = 0;

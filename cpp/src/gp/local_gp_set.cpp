@@ -100,6 +100,14 @@ void LocalGPSet::update(const VectorRef& x, const VectorRef& y) {
 }
 
 double LocalGPSet::predict_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const {
+  return blend(x, mean, ws, /*with_variance=*/true);
+}
+
+void LocalGPSet::predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const {
+  blend(x, mean, ws, /*with_variance=*/false);
+}
+
+double LocalGPSet::blend(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws, bool with_variance) const {
   check_size("x", x.size(), D_);
   check_finite("x", x);
   check_size("mean", mean.size(), M_);
@@ -109,7 +117,7 @@ double LocalGPSet::predict_into(const VectorRef& x, Eigen::Ref<Vector> mean, Wor
   }
   if (n_models_ == 0) {
     mean.setZero();
-    return std::max(kernel_->self(x), settings_.model.variance_floor);
+    return with_variance ? std::max(kernel_->self(x), settings_.model.variance_floor) : 0.0;
   }
   compute_closeness(x, ws);
   const Index n_sel = std::min(settings_.n_pred, n_models_);
@@ -126,11 +134,15 @@ double LocalGPSet::predict_into(const VectorRef& x, Eigen::Ref<Vector> mean, Wor
     const Index k = ws.order[static_cast<std::size_t>(j)];
     const double wk = equal ? 1.0 / static_cast<double>(n_sel) : std::max(w[k], 0.0) / total;
     if (wk == 0.0) continue;
-    const double vk = models_[static_cast<std::size_t>(k)]->predict_into(x, ws.mean_k, ws.gp);
+    const IncrementalGP& model = *models_[static_cast<std::size_t>(k)];
+    if (with_variance) {
+      var += wk * model.predict_into(x, ws.mean_k, ws.gp);
+    } else {
+      model.predict_mean_into(x, ws.mean_k, ws.gp);
+    }
     mean += wk * ws.mean_k;
-    var += wk * vk;
   }
-  return std::max(var, settings_.model.variance_floor);
+  return with_variance ? std::max(var, settings_.model.variance_floor) : 0.0;
 }
 
 const IncrementalGP& LocalGPSet::model(Index k) const {

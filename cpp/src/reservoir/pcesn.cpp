@@ -124,6 +124,7 @@ PCESN::PCESN(Parts parts)
   c_[c_.size() - 1] = 1.0;
   last_output_ = std::move(parts.last_output);
   mean_ = Vector::Zero(config_.n_outputs);
+  pending_u_ = Vector::Zero(config_.n_inputs);
   u_buf_ = Vector::Zero(config_.n_inputs);
   y_buf_ = Vector::Zero(config_.n_outputs);
 }
@@ -154,15 +155,19 @@ double PCESN::update(const VectorRef& u, const VectorRef& y, Eigen::Ref<Vector> 
   check_size("y", y.size(), config_.n_outputs);
   check_size("prior_mean", prior_mean.size(), config_.n_outputs);
   check_finite("y", y);
+  // A predict() on this very u has taken this sample's step already: c_ and
+  // g_ still hold its features and the PCA layer has not changed since.
+  const bool completes = pending_ && u == pending_u_;
   // Every part checks its candidate before any part changes, so a rejected
   // update (a finite u or y too large for the model) leaves all as it was.
-  prepare(u.data());
+  if (!completes) prepare(u.data());
   blr_->prepare_update(c_, y, "u");  // c = [x; g; 1] is too large only through u
   if (pca_) {
     pca_->prepare_update(u.data());
     pca_->commit_update();  // Eq. 4; the only commit that can throw: it undoes itself first
   }
-  esn_.commit_step();
+  if (!completes) esn_.commit_step();
+  pending_ = false;
   const double variance = blr_->commit_update();  // Eqs. 9-10
   prior_mean = blr_->prior_mean();
   last_output_ = y;  // teacher forcing
@@ -186,6 +191,8 @@ double PCESN::predict(const VectorRef& u, Eigen::Ref<Vector> mean, bool with_var
   }
   esn_.commit_step();
   last_output_ = mean;
+  pending_u_ = u;
+  pending_ = true;
   return variance;
 }
 
@@ -201,6 +208,8 @@ Matrix PCESN::update_sequence(const MatrixRef& U, const MatrixRef& Y, Vector* va
   const std::optional<HebbianPCA> pca = pca_;
   const BayesianLinearRegression blr = *blr_;
   const Vector last_output = last_output_;
+  const Vector pending_u = pending_u_;
+  const bool pending = pending_;
   learn_rows_all_or_nothing(
       U.rows(),
       [&](Index t) {
@@ -215,6 +224,8 @@ Matrix PCESN::update_sequence(const MatrixRef& U, const MatrixRef& Y, Vector* va
         pca_ = pca;
         *blr_ = blr;
         last_output_ = last_output;
+        pending_u_ = pending_u;
+        pending_ = pending;
         return true;
       });
   return means;
@@ -237,6 +248,7 @@ Matrix PCESN::predict_sequence(const MatrixRef& U, Vector* variances) {
 void PCESN::reset_state() {
   esn_.reset();
   last_output_.setZero();
+  pending_ = false;
 }
 
 void PCESN::save(const std::string& path) const {

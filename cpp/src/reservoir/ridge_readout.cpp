@@ -52,7 +52,7 @@ void RidgeReadout::fit(const MatrixRef& X, const MatrixRef& Y) {
 void RidgeReadout::check_fitted() const {
   // Before fit() the weights are zero placeholders: a prediction from them
   // would be a silent, wrong zero.
-  if (!fitted_) throw std::runtime_error("RidgeReadout: not fitted: call fit() before predict()");
+  if (!fitted_) throw StateError("RidgeReadout: not fitted: call fit() before predict()");
 }
 
 void RidgeReadout::predict(const VectorRef& x, Eigen::Ref<Vector> out) const {

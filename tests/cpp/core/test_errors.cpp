@@ -3,6 +3,10 @@
 #include <limits>
 
 #include "myoctl/core/errors.h"
+#include "myoctl/gp/gaussian_process.h"
+#include "myoctl/gp/incremental_gp.h"
+#include "myoctl/gp/se_kernel.h"
+#include "myoctl/reservoir/ridge_readout.h"
 
 namespace myoctl {
 namespace {
@@ -44,6 +48,24 @@ TEST(Errors, ShapeMessageShowsExpectedAndActual) {
   Matrix m = Matrix::Zero(2, 3);
   EXPECT_EQ(message_of([&] { check_shape("X", m, -1, 4); }), "X: wrong shape: expected (any, 4), got (2, 3)");
   EXPECT_NO_THROW(check_shape("X", m, 2, -1));
+}
+
+// A call the object is not ready for is a StateError (a std::logic_error),
+// never a std::runtime_error, which signals a failure.
+TEST(StateError, IsWhatAnUnreadyModelThrows) {
+  static_assert(std::is_base_of_v<std::logic_error, StateError>);
+  const gp::SEKernel kernel(Vector::Ones(2), 1.0, 0.1);
+  const gp::GaussianProcess unfitted(kernel);
+  EXPECT_THROW(unfitted.predict(Vector::Zero(2)), StateError);
+  EXPECT_THROW(unfitted.predict_mean(Vector::Zero(2)), StateError);
+  gp::IncrementalGPConfig c;
+  c.max_points = 5;
+  const gp::IncrementalGP empty(kernel, c);
+  EXPECT_THROW(empty.drop_index(), StateError);
+  reservoir::RidgeConfig r;
+  r.n_features = 3;
+  const reservoir::RidgeReadout readout(r);
+  EXPECT_THROW(readout.predict(Matrix::Ones(2, 3)), StateError);
 }
 
 }  // namespace

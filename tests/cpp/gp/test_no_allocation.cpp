@@ -64,6 +64,9 @@ TEST(GpNoAllocation, IncrementalGPAddReplaceRemoveUpdateAndPredictDoNotAllocate)
           g.update(data.x[static_cast<std::size_t>(i)], data.y[static_cast<std::size_t>(i)]);
           sink += g.predict_into(data.x[static_cast<std::size_t>(i - 1)], mean);
           sink += std::as_const(g).predict_into(data.x[static_cast<std::size_t>(i)], mean, ws);
+          g.predict_mean_into(data.x[static_cast<std::size_t>(i)], mean);
+          std::as_const(g).predict_mean_into(data.x[static_cast<std::size_t>(i - 1)], mean, ws);
+          sink += mean[0];
         }
         g.replace(7, data.x[0], data.y[0]);
         g.remove(3);
@@ -103,6 +106,10 @@ TEST(GpNoAllocation, LocalGPSetAndSSGPRUpdateAndPredictDoNotAllocate) {
       sparse.update(data.x[static_cast<std::size_t>(i)], data.y[static_cast<std::size_t>(i)]);
       sink += sparse.predict_into(data.x[static_cast<std::size_t>(i - 1)], mean);
       sink += std::as_const(sparse).predict_into(data.x[static_cast<std::size_t>(i)], mean, sparse_ws);
+      set.predict_mean_into(data.x[static_cast<std::size_t>(i)], mean);
+      std::as_const(set).predict_mean_into(data.x[static_cast<std::size_t>(i - 1)], mean, set_ws);
+      sparse.predict_mean_into(data.x[static_cast<std::size_t>(i)], mean);
+      sink += mean[0];
     }
   });
   EXPECT_EQ(n, 0);
@@ -129,6 +136,8 @@ TEST(GpNoAllocation, ExactGPPredictionsWithGradientsDoNotAllocate) {
       sink += g.predict_with_grad_into(queries.x[static_cast<std::size_t>(i)], mean, J_mean, J_var);
       sink += std::as_const(g).predict_into(queries.x[static_cast<std::size_t>(i)], mean, ws);
       sink += std::as_const(g).predict_with_grad_into(data.x[static_cast<std::size_t>(i)], mean, J_mean, J_var, ws);
+      g.predict_mean_into(queries.x[static_cast<std::size_t>(i)], mean, ws);
+      sink += mean[0];
     }
   });
   EXPECT_EQ(n, 0);

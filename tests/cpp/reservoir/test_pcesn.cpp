@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "myoctl/core/online_regressor.h"
@@ -165,6 +167,68 @@ TEST(PCESN, UpdateReturnsWhatPredictWouldHaveSaidAndFeedsTheTargetBack) {
   EXPECT_EQ(model.fed_back_output(), y);
   EXPECT_EQ(twin->fed_back_output(), predicted);
   std::remove(path.c_str());
+}
+
+// The natural loop (predict to act, then learn from the same sample) against
+// the reference loop (update alone): the same predictions, bit for bit, and
+// the same model after the stream (its archive, stream state included).
+TEST(PCESN, PredictThenUpdateOnTheSameInputIsOneStreamStep) {
+  PCESN natural(small_config()), reference(small_config());
+  Rng rng(12);
+  Vector predicted(2), prior(2), u(4);
+  for (int t = 0; t < 200; ++t) {
+    // Every 50th input repeats the previous one: a robot at rest still steps
+    // once per sample.
+    if (t % 50 != 1) u = rng.normal_vector(4);
+    const Vector y = rng.normal_vector(2);
+    const double predicted_var = natural.predict(u, predicted, true);
+    EXPECT_TRUE(natural.prediction_pending());
+    natural.update(u, y);
+    EXPECT_FALSE(natural.prediction_pending());
+    const double prior_var = reference.update(u, y, prior);
+    ASSERT_EQ(predicted, prior) << "sample " << t;
+    ASSERT_EQ(predicted_var, prior_var) << "sample " << t;
+  }
+  const std::string a = temp_path("pcesn_natural.bin"), b = temp_path("pcesn_reference.bin");
+  natural.save(a);
+  reference.save(b);
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  const std::string bytes_a((std::istreambuf_iterator<char>(fa)), {}), bytes_b((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_EQ(bytes_a, bytes_b);
+  std::remove(a.c_str());
+  std::remove(b.c_str());
+}
+
+// Only an update directly after a predict on the same input completes it:
+// another input, a second predict or reset_state leave a new step to take.
+TEST(PCESN, OnlyTheUpdateDirectlyAfterAPredictOnTheSameInputCompletesIt) {
+  Rng rng(13);
+  const Vector u = rng.normal_vector(4), v = rng.normal_vector(4), y = rng.normal_vector(2);
+  Vector mean(2);
+  const auto steps_of = [&](const auto& calls) {
+    PCESN model(small_config());
+    calls(model);
+    return model.reservoir().state();
+  };
+  const Vector two_steps = steps_of([&](PCESN& m) { m.update(u, y, mean); m.update(u, y, mean); });
+  const Vector one_step = steps_of([&](PCESN& m) { m.update(u, y, mean); });
+  EXPECT_NE(two_steps, one_step);
+  EXPECT_EQ(steps_of([&](PCESN& m) { m.predict(u, mean, true); m.update(u, y); }), one_step);
+  // predict(u), predict(u): two steps (a stream of predictions at rest).
+  const Vector predicted_twice = steps_of([&](PCESN& m) { m.predict(u, mean, true); m.predict(u, mean, true); m.update(u, y); });
+  EXPECT_NE(predicted_twice, one_step);
+  // predict(v) then update(u): the update is a step of its own.
+  PCESN other(small_config());
+  other.predict(v, mean, true);
+  EXPECT_TRUE(other.prediction_pending());
+  other.update(u, y);
+  EXPECT_FALSE(other.prediction_pending());
+  PCESN reset(small_config());
+  reset.predict(u, mean, true);
+  reset.reset_state();
+  EXPECT_FALSE(reset.prediction_pending());
+  reset.update(u, y, mean);
+  EXPECT_EQ(reset.reservoir().state(), one_step);
 }
 
 TEST(PCESN, SaveLoadRoundTripGivesIdenticalOutputs) {

@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 
 #include "myoctl/core/rng.h"
+#include "myoctl/core/errors.h"
 #include "myoctl/reservoir/ridge_readout.h"
 
 namespace myoctl::reservoir {
@@ -89,7 +90,7 @@ TEST(RidgeReadout, PredictBeforeFitRaisesNotFittedInsteadOfReturningZeros) {
         (void)readout.predict(Matrix::Ones(3, 2));
       }
       ADD_FAILURE() << "predict before fit returned";
-    } catch (const std::runtime_error& e) {
+    } catch (const StateError& e) {
       EXPECT_NE(std::string(e.what()).find("not fitted"), std::string::npos) << e.what();
     }
   }

@@ -126,7 +126,7 @@ class BodyScheme {
   int n_remembered() const { return static_cast<int>(memory_.size()); }
 
   // Poses of every part relative to the root at actions a (dim n_actions),
-  // through the structure in use. std::logic_error without a structure.
+  // through the structure in use. StateError without a structure.
   std::vector<Pose> predict(const VectorRef& a) const;
 
   // Eq. 10: actions that bring part `part`'s origin to `target` (in the root

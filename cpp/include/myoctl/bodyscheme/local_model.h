@@ -123,7 +123,7 @@ class LocalModel {
   // (so a valid model costs less than 2).
   double cost() const;
 
-  // Predicted Z_ij at the actions a (dim n_actions). std::logic_error before
+  // Predicted Z_ij at the actions a (dim n_actions). StateError before
   // the first sample.
   Pose predict(const VectorRef& a) const;
   // The error of the prediction at a against an observed z, without

@@ -88,12 +88,13 @@ class GoalBabbling {
   GoalBabbling(Index n_sensors, Index n_task, const VectorRef& command_min, const VectorRef& command_max,
                const MatrixRef& goals, const GoalBabblingConfig& config);
 
-  // One control step of stages 1–3 (after them: stage 4 and an error).
+  // One control step of stages 1–3 (after them: stage 4 and a StateError).
   // Returns the command for the next control period. More than
   // max_unobserved_steps consecutive positions with a NaN (here or in
   // track_step) -> std::runtime_error naming max_unobserved_steps.
   const Vector& learn_step(const MatrixRef& sensors, const VectorRef& position);
   // One control step of stage 4: toward `goal` (dim n_task), no noise.
+  // StateError while still learning (stages 1–3).
   const Vector& track_step(const MatrixRef& sensors, const VectorRef& position, const VectorRef& goal);
 
   BabblingStage stage() const { return stage_; }

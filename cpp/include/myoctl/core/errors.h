@@ -5,6 +5,7 @@
 //   "x: wrong size: expected 20, got 19".
 // The bindings map std::invalid_argument to Python ValueError and
 // std::runtime_error to RuntimeError. Internal invariants use assert().
+// A call the object is not ready for throws StateError (below).
 #pragma once
 
 #include <cmath>
@@ -15,6 +16,15 @@
 #include "myoctl/core/types.h"
 
 namespace myoctl {
+
+// A call the object is not ready for: a model used before it is fitted or
+// holds any data, a stage-bound call in the wrong stage. An error of call
+// order by the caller, not a failure of the library; the message says what
+// to call first. Python: myoctl.StateError, a RuntimeError.
+class StateError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
 
 // Throws std::invalid_argument("<name>: <what>").
 [[noreturn]] void throw_argument_error(const std::string& name, const std::string& what);

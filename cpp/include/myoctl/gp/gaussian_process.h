@@ -80,7 +80,7 @@ class GaussianProcess {
   const Matrix& Y() const { return Y_; }
   const Matrix& alpha() const { return alpha_; }  // K_y⁻¹ Y (N×M)
 
-  // Mean (dim M) and latent variance at x (dim D). Throws std::logic_error
+  // Mean (dim M) and latent variance at x (dim D). Throws StateError
   // before fit.
   Prediction predict(const VectorRef& x) const;
   // A workspace for the fitted model (allocates O(N D)).
@@ -92,8 +92,20 @@ class GaussianProcess {
   double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) {
     return std::as_const(*this).predict_into(x, mean, ws_);
   }
+  // The mean alone, αᵀ k(X, x): O(N (D + M)) instead of the O(N²) solve of
+  // the variance (benchmarks/gp_bench.py, mean_only). Equal to predict_into's
+  // mean; the same checks and workspace; no allocation.
+  void predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const;
+  // The same with the model's own workspace.
+  void predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean) {
+    std::as_const(*this).predict_mean_into(x, mean, ws_);
+  }
+  // The same into a new vector (allocates it and a workspace).
+  Vector predict_mean(const VectorRef& x) const;
   // Means (Nq×M) and variances (dim Nq) at the Nq rows of Xq.
   std::pair<Matrix, Vector> predict_batch(const MatrixRef& Xq) const;
+  // Means alone (Nq×M): O(Nq N (D + M)) instead of O(Nq N²).
+  Matrix predict_mean_batch(const MatrixRef& Xq) const;
   PredictionWithGrad predict_with_grad(const VectorRef& x) const;
   // The same into caller storage (mean dim M, J_mean_x M×D, J_var_x dim D);
   // returns the variance. No allocation; `ws` as for predict_into.
@@ -118,6 +130,9 @@ class GaussianProcess {
  private:
   void require_fitted(const char* what) const;
   void check_workspace(const Workspace& ws) const;
+  // Fitted, and the arguments of a prediction (sizes, finiteness, workspace).
+  void check_prediction(const char* what, const VectorRef& x, const Eigen::Ref<Vector>& mean,
+                        const Workspace& ws) const;
 
   std::unique_ptr<Kernel> kernel_;
   double variance_floor_;

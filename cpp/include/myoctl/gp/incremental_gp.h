@@ -190,6 +190,10 @@ class IncrementalGP final : public OnlineRegressor {
   double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) override {
     return std::as_const(*this).predict_into(x, mean, ws_);
   }
+  // The const predict_mean_into below with the model's own workspace.
+  void predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean) override {
+    std::as_const(*this).predict_mean_into(x, mean, ws_);
+  }
   void save(const std::string& path) const override;
   std::string name() const override { return "incremental_gp"; }
 
@@ -208,7 +212,8 @@ class IncrementalGP final : public OnlineRegressor {
   // Rebuilds the representation from the stored points, now (a background
   // rebuild in flight is discarded). O(N³); allocates.
   void refactor();
-  // The slot the drop policy would replace now (size() >= 1). O(N) or O(N M).
+  // The slot the drop policy would replace now. O(N) or O(N M). StateError
+  // with no point stored.
   Index drop_index() const;
 
   // A workspace for the const predict_into (allocates 2 max_points doubles).
@@ -219,6 +224,12 @@ class IncrementalGP final : public OnlineRegressor {
   // (made by make_workspace() of a model with this max_points, else
   // std::invalid_argument); thread-safe with one workspace per thread.
   double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const;
+  // The mean alone, α_ᵀ k: O(N (D + M)), without the O(N²) of the variance,
+  // in inverse mode and in Cholesky mode with the least-change policy (which
+  // keeps α); plain Cholesky mode keeps only β = L⁻¹ Y, so its mean still
+  // costs the O(N²/2) forward solve. Equal to predict_into's mean up to
+  // rounding; the same checks, workspace and threading.
+  void predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const;
 
   Index size() const { return n_; }
   Index max_points() const { return settings_.max_points; }
@@ -267,6 +278,8 @@ class IncrementalGP final : public OnlineRegressor {
   Factors factorize(const MatrixRef& X, const MatrixRef& Y) const;
   void commit(Factors&& f);
   void check_sample(const VectorRef& x, const VectorRef& y) const;
+  // The arguments of a prediction: sizes, finiteness, the workspace's size.
+  void check_prediction(const VectorRef& x, const Eigen::Ref<Vector>& mean, const Workspace& ws) const;
   void check_slot(Index i) const;
   // Counts the update, then refactors if refactor_every says so or the check
   // of the next stored point fails.

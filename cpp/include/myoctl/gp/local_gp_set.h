@@ -84,6 +84,10 @@ class LocalGPSet final : public OnlineRegressor {
   double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) override {
     return std::as_const(*this).predict_into(x, mean, ws_);
   }
+  // The const predict_mean_into below with the set's own workspace.
+  void predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean) override {
+    std::as_const(*this).predict_mean_into(x, mean, ws_);
+  }
   void save(const std::string& path) const override;
   std::string name() const override { return "local_gp_set"; }
   static std::unique_ptr<LocalGPSet> load(const std::string& path);
@@ -96,6 +100,11 @@ class LocalGPSet final : public OnlineRegressor {
   // std::invalid_argument) is written. Thread-safe with one workspace per
   // thread.
   double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const;
+  // The blended mean alone: each local model's mean-only prediction
+  // (IncrementalGP::predict_mean_into), so O(K D + n_pred N (D + M)) instead
+  // of O(n_pred N²). Equal to predict_into's mean up to rounding; the same
+  // checks, workspace and threading.
+  void predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const;
 
   const LocalGPSetConfig& settings() const { return settings_; }
   const Kernel& kernel() const { return *kernel_; }
@@ -115,6 +124,9 @@ class LocalGPSet final : public OnlineRegressor {
  private:
   // Fills ws.w with the closeness to the open models; returns the closest.
   Index compute_closeness(const VectorRef& x, Workspace& ws) const;
+  // predict_into (with_variance) or predict_mean_into: the one blend of both.
+  // Returns the blended variance, or 0 without it.
+  double blend(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws, bool with_variance) const;
 
   std::unique_ptr<Kernel> kernel_;
   LocalGPSetConfig settings_;

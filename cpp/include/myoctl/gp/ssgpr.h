@@ -60,6 +60,9 @@ class SSGPR final : public OnlineRegressor {
   double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean) override {
     return std::as_const(*this).predict_into(x, mean, ws_);
   }
+  void predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean) override {
+    std::as_const(*this).predict_mean_into(x, mean, ws_);
+  }
   void save(const std::string& path) const override;
   std::string name() const override { return "ssgpr"; }
   static std::unique_ptr<SSGPR> load(const std::string& path);
@@ -71,6 +74,12 @@ class SSGPR final : public OnlineRegressor {
   // std::invalid_argument) is written. Thread-safe with one workspace per
   // thread.
   double predict_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const;
+  // The mean alone, for the OnlineRegressor interface: it costs what
+  // predict_into costs (the O(F²) solve z = L⁻¹ φ gives both; the variance is
+  // |z|², O(F) more). Equal to predict_into's mean.
+  void predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean, Workspace& ws) const {
+    predict_into(x, mean, ws);
+  }
 
   const SEKernel& kernel() const { return kernel_; }
   const SSGPRConfig& settings() const { return settings_; }

@@ -87,6 +87,7 @@ class BayesianLinearRegression final : public OnlineRegressor {
   void update(const VectorRef& c, const VectorRef& y) override;
   // predict(c, mean) below.
   double predict_into(const VectorRef& c, Eigen::Ref<Vector> mean) override { return predict(c, mean); }
+  void predict_mean_into(const VectorRef& c, Eigen::Ref<Vector> mean) override { predict_mean(c, mean); }
   using OnlineRegressor::predict;
   void save(const std::string& path) const override;
   std::string name() const override { return kRegistryName; }

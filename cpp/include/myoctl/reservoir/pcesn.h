@@ -16,6 +16,17 @@
 //  - predict(u): the PCA layer only projects u (no learning), the reservoir
 //    steps, the readout predicts; the fed-back output of the next step is the
 //    prediction itself.
+// The natural control loop, predict(u) to act and then update(u, y) once the
+// target of the same sample is known, is one stream step, not two: an
+// update(u, y) whose u equals, bit for bit, the u of the call just before it,
+// a predict(), completes that prediction's step (the reservoir does not step
+// again; the PCA layer and the readout learn from the features predict()
+// used; the prior mean returned is predict()'s mean), so the loop gives
+// exactly what update(u, y) alone gives. Any other call in between (a
+// predict on another u, reset_state, save/load) leaves nothing to complete,
+// and update() steps as usual. A stream whose input really repeats (a robot
+// at rest) is still stepped once per sample: only an update completes a
+// prediction, and only the one directly after it.
 // Output feedback is on when esn.feedback_scale > 0; the outputs y are then fed
 // into the reservoir through W_fb, so they should be O(1) in size.
 //
@@ -98,6 +109,9 @@ class PCESN final : public OnlineRegressor {
   double predict_into(const VectorRef& u, Eigen::Ref<Vector> mean) override {
     return predict(u, mean, /*with_variance=*/true);
   }
+  void predict_mean_into(const VectorRef& u, Eigen::Ref<Vector> mean) override {
+    predict(u, mean, /*with_variance=*/false);
+  }
   using OnlineRegressor::predict;
   void save(const std::string& path) const override;
 
@@ -119,7 +133,12 @@ class PCESN final : public OnlineRegressor {
   Matrix predict_sequence(const MatrixRef& U, Vector* variances = nullptr);
 
   // Reservoir state and fed-back output back to zero; learned weights kept.
+  // Drops a prediction waiting for its update (see the file comment).
   void reset_state();
+
+  // True when the last call was a predict() that an update() on the same
+  // input would complete (see the file comment).
+  bool prediction_pending() const { return pending_; }
 
   const EchoStateNetwork& reservoir() const { return esn_; }
   // The PCA layer, or nullptr when n_components == 0.
@@ -161,6 +180,10 @@ class PCESN final : public OnlineRegressor {
   Vector c_;            // readout features (dim F)
   Vector last_output_;  // fed-back output (dim O)
   Vector mean_;         // prediction (dim O)
+  // The step of the last predict(), which an update() on the same input
+  // completes: its input, and whether it is still waiting.
+  Vector pending_u_;    // (dim D)
+  bool pending_ = false;
   Vector u_buf_;        // one input row of a sequence (dim D)
   Vector y_buf_;        // one target row of a sequence (dim O)
 };

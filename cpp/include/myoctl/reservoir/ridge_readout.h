@@ -40,7 +40,7 @@ class RidgeReadout {
   void fit(const MatrixRef& X, const MatrixRef& Y);
 
   // x W + intercept for one state x (dim F) into out (dim O); no allocation.
-  // Before fit() both predicts throw std::runtime_error ("not fitted").
+  // Before fit() both predicts throw StateError ("not fitted").
   void predict(const VectorRef& x, Eigen::Ref<Vector> out) const;
   // Row-wise for X (N x F) -> (N x O).
   Matrix predict(const MatrixRef& X) const;

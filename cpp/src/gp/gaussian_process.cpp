@@ -5,6 +5,7 @@
 
 #include "myoctl/core/archive.h"
 #include "myoctl/core/errors.h"
+#include "myoctl/core/flush_subnormals.h"
 #include "myoctl/gp/hyperparameters.h"
 
 namespace myoctl::gp {
@@ -28,6 +29,7 @@ GaussianProcess& GaussianProcess::operator=(const GaussianProcess& o) {
 }
 
 void GaussianProcess::fit(const MatrixRef& X, const MatrixRef& Y) {
+  const FlushSubnormals flush;  // an O(N³) fit (core/flush_subnormals.h)
   check_at_least("X rows", X.rows(), 1);
   if (kernel_->n_inputs() > 0) check_shape("X", X, -1, kernel_->n_inputs());
   check_at_least("X columns", X.cols(), 1);

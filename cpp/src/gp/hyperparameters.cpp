@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "myoctl/core/errors.h"
+#include "myoctl/core/flush_subnormals.h"
 #include "myoctl/core/rng.h"
 #include "myoctl/gp/lbfgs.h"
 
@@ -43,6 +44,7 @@ Vector log_bounds(const std::string& name, const VectorRef& b, Index P) {
 
 double log_marginal_likelihood(const Kernel& kernel, const MatrixRef& X, const MatrixRef& Y, Vector* grad) {
   check_data(kernel, X, Y);
+  const FlushSubnormals flush;  // the gradient's products of tiny kernel values
   const Index n = X.rows(), m = Y.cols();
   const Matrix K = kernel.gram(X);
   Matrix Ky = K;
@@ -68,6 +70,7 @@ double log_marginal_likelihood(const Kernel& kernel, const MatrixRef& X, const M
 
 HyperparameterFit fit_hyperparameters(const MatrixRef& X, const MatrixRef& Y, const Kernel& kernel0,
                                       const HyperparameterFitConfig& settings) {
+  const FlushSubnormals flush;  // for every evaluation and NLopt's own arithmetic
   check_data(kernel0, X, Y);
   check_at_least("restarts", settings.restarts, 0);
   const Index P = kernel0.n_params();

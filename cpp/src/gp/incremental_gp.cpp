@@ -9,6 +9,7 @@
 
 #include "myoctl/core/archive.h"
 #include "myoctl/core/errors.h"
+#include "myoctl/core/flush_subnormals.h"
 #include "incremental_gp_background.h"
 #include "incremental_gp_strategy.h"
 #include "registry_options.h"
@@ -280,6 +281,7 @@ void IncrementalGP::set_check_baseline() {
 }
 
 IncrementalGP::Factors IncrementalGP::factorize(const MatrixRef& X, const MatrixRef& Y) const {
+  const FlushSubnormals flush;  // an O(N³) rebuild (core/flush_subnormals.h)
   Factors f;
   const Index n = X.rows();
   if (n == 0) return f;

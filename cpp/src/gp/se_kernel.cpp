@@ -1,10 +1,16 @@
 #include "myoctl/gp/se_kernel.h"
 
 #include <cmath>
+#include <limits>
 
 #include "myoctl/core/errors.h"
 
 namespace myoctl::gp {
+namespace {
+
+constexpr double kSmallestNormal = std::numeric_limits<double>::min();
+
+}  // namespace
 
 SEKernel::SEKernel(const VectorRef& lengthscales, double signal_var, double noise_var)
     : Kernel(noise_var), lengthscales_(lengthscales), signal_var_(signal_var) {
@@ -51,7 +57,8 @@ std::unique_ptr<Kernel> SEKernel::with_log_params(const VectorRef& theta) const 
 }
 
 double SEKernel::eval_impl(const VectorRef& x, const VectorRef& z) const {
-  return signal_var_ * std::exp(-0.5 * ((x - z).cwiseProduct(inv_l_)).squaredNorm());
+  const double k = signal_var_ * std::exp(-0.5 * ((x - z).cwiseProduct(inv_l_)).squaredNorm());
+  return k < kSmallestNormal ? 0.0 : k;
 }
 
 void SEKernel::cross_impl(const VectorRef& x, const MatrixRef& X, Eigen::Ref<Vector> out) const {
@@ -62,6 +69,7 @@ void SEKernel::cross_impl(const VectorRef& x, const MatrixRef& X, Eigen::Ref<Vec
     out.array() += ((X.col(d).array() - x[d]) * inv_l_[d]).square();
   }
   out = signal_var_ * (-0.5 * out.array()).exp();
+  out = (out.array() < kSmallestNormal).select(0.0, out);  // no subnormal values (se_kernel.h)
 }
 
 void SEKernel::cross_grad_x_impl(const VectorRef& x, const MatrixRef& X, const VectorRef& k, Eigen::Ref<Matrix> J) const {

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "gp_test_util.h"
 #include "myoctl/core/archive.h"
 #include "myoctl/gp/se_kernel.h"
@@ -88,6 +91,34 @@ TEST(SEKernel, GradientsWithRespectToLogHyperparametersMatchFiniteDifferences) {
     contract_ref[p] = Ws.cwiseProduct(dK).sum();
   }
   EXPECT_LT((k.gram_grad_contract(X, K, Ws) - contract_ref).norm(), 1e-12 * contract_ref.norm());
+}
+
+// Distances where exp(-r²/2) underflows gradually: the kernel gives 0 there,
+// never a subnormal value (se_kernel.h), and the exact value above it.
+TEST(SEKernel, ValuesBelowTheSmallestNormalAreZeroNeverSubnormal) {
+  const SEKernel k(Vector::Ones(1), 0.5, 0.0);
+  Matrix X(400, 1);
+  for (Index i = 0; i < X.rows(); ++i) X(i, 0) = 36.0 + 0.01 * static_cast<double>(i);  // r²/2 from 648 to 880
+  Vector out(X.rows());
+  k.cross(Vector::Zero(1), X, out);
+  const Matrix K = k.gram(X.topRows(50));
+  Index zeros = 0;
+  for (Index i = 0; i < X.rows(); ++i) {
+    const double exact = 0.5 * std::exp(-0.5 * X(i, 0) * X(i, 0));
+    EXPECT_NE(std::fpclassify(out[i]), FP_SUBNORMAL) << "r = " << X(i, 0);
+    const double one = k.eval(Vector::Zero(1), X.row(i).transpose());  // std::exp, not Eigen's vectorised exp
+    EXPECT_NEAR(out[i], one, 1e-13 * one);
+    EXPECT_NE(std::fpclassify(one), FP_SUBNORMAL);
+    if (exact >= std::numeric_limits<double>::min()) {
+      EXPECT_NEAR(out[i], exact, 1e-12 * exact);
+    } else {
+      EXPECT_EQ(out[i], 0.0);
+      ++zeros;
+    }
+  }
+  EXPECT_GT(zeros, 100);
+  EXPECT_LT(zeros, X.rows() - 100);
+  for (Index i = 0; i < K.size(); ++i) EXPECT_NE(std::fpclassify(K.data()[i]), FP_SUBNORMAL);
 }
 
 TEST(SEKernel, BadHyperparametersAreRejectedByName) {

@@ -24,6 +24,9 @@ if(MYOCTL_TEST_SOURCES_ONLY)
   return()
 endif()
 
+# benchmarks/gp_fit_bench.py --quick (gp_bench.py's quick run is test_gp.py's).
+myoctl_add_quick_benchmark(gp_fit)
+
 # The no-allocation test replaces malloc for its whole process, so it gets an
 # executable of its own (glibc only: it forwards to __libc_malloc).
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")

@@ -7,6 +7,11 @@
 // diagonal. Log-hyperparameters, in this order (the order of scikit-learn's
 // ConstantKernel(σ_f²) * RBF(l) + WhiteKernel(σ_n²) `theta`):
 //   θ = [log σ_f², log l_1, ..., log l_D, log σ_n²]   (dim D + 2).
+//
+// A kernel value below the smallest normal double (2.2e-308) is returned as
+// 0, not as the subnormal number exp() underflows to: subnormal arithmetic
+// is slow (core/flush_subnormals.h), and such a value is hundreds of orders
+// of magnitude below any term it is added to.
 #pragma once
 
 #include "myoctl/gp/kernel.h"

@@ -79,9 +79,22 @@ RegressorOptions options_from_kwargs(const std::string& model, const py::kwargs&
     const std::string where = model + ": option '" + name + "'";
     if (PyBool_Check(value.ptr())) {
       options[name] = value.cast<bool>();
+    } else if (py::isinstance<py::array>(value) || PyList_Check(value.ptr()) || PyTuple_Check(value.ptr())) {
+      // A list of reals: a 1-D sequence or array of real numbers.
+      const py::object np = py::module_::import("numpy");
+      const py::array a = np.attr("asarray")(value);
+      const std::string kind = py::str(a.dtype().attr("kind")).cast<std::string>();
+      if (a.ndim() != 1 || (kind != "f" && kind != "i" && kind != "u")) {
+        throw_argument_error(where, "a list must be a 1-D sequence of real numbers, got shape " +
+                                        py::str(py::tuple(a.attr("shape"))).cast<std::string>() + " of dtype " +
+                                        py::str(a.dtype()).cast<std::string>());
+      }
+      options[name] = np.attr("asarray")(a, "float64").cast<std::vector<double>>();
     } else if (PyLong_Check(value.ptr()) || PyIndex_Check(value.ptr())) {
       int overflow = 0;
-      const py::int_ as_int = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
+      PyObject* index = PyNumber_Index(value.ptr());
+      if (index == nullptr) throw py::error_already_set();
+      const py::int_ as_int = py::reinterpret_steal<py::int_>(index);
       const long long v = PyLong_AsLongLongAndOverflow(as_int.ptr(), &overflow);
       if (overflow != 0) throw_argument_error(where, "int out of the 64-bit signed range, got " + py::str(value).cast<std::string>());
       options[name] = static_cast<std::int64_t>(v);
@@ -90,7 +103,7 @@ RegressorOptions options_from_kwargs(const std::string& model, const py::kwargs&
     } else if (PyUnicode_Check(value.ptr())) {
       options[name] = value.cast<std::string>();
     } else {
-      throw_argument_error(where, "expected a bool, int, float or str, got a " +
+      throw_argument_error(where, "expected a bool, int, float, str or a list of reals, got a " +
                                       py::str(py::type::of(value).attr("__name__")).cast<std::string>());
     }
   }
@@ -175,8 +188,9 @@ name : str
 n_inputs, n_outputs : int
     >= 1.
 **options
-    The model's options, each a bool, int, float or str (an enum by name,
-    e.g. ``mode="cholesky"``). An unknown name, or a value of the wrong type
+    The model's options, each a bool, int, float, str (an enum by name,
+    e.g. ``mode="cholesky"``) or a list of reals (one per input, e.g. the GP
+    family's ``lengthscales``). An unknown name, or a value of the wrong type
     or out of range, raises ValueError naming the option.
 
 Returns

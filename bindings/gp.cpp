@@ -641,6 +641,8 @@ its own workspace; updates (update) wait for them and run alone.)");
            "kernel"_a, "config"_a, "From a LocalGPSetConfig.")
       .def("update", write_method(&LocalGPSet::update), "x"_a, "y"_a,
            "Train the closest local model on (x (D,), y (M,)), or open a new one.")
+      .def_property_readonly("kernel", getter<LocalGPSet>([](const LocalGPSet& s) { return s.kernel().clone(); }),
+                             "a copy (shared by the local models)")
       .def_property_readonly("n_models", read_method(&LocalGPSet::n_models))
       .def_property_readonly("size", read_method(&LocalGPSet::size), "stored points over all models")
       .def(
@@ -689,6 +691,7 @@ its own workspace; updates (update) wait for them and run alone.)");
            "n_features"_a, "kernel"_a, "seed"_a = SSGPRConfig{}.seed, "n_outputs"_a = SSGPRConfig{}.n_outputs,
            "variance_floor"_a = SSGPRConfig{}.variance_floor)
       .def("update", write_method(&SSGPR::update), "x"_a, "y"_a, "Rank-one update with (x (D,), y (M,)). O(F²).")
+      .def_property_readonly("kernel", getter<SSGPR>([](const SSGPR& g) { return g.kernel().clone(); }), "a copy")
       .def_property_readonly("n_features", read_method(&SSGPR::n_features))
       .def_property_readonly("n_samples", read_method(&SSGPR::n_samples))
       .def_property_readonly("frequencies", read_method(&SSGPR::frequencies), "(F, D) frequencies (copy)")

@@ -28,6 +28,7 @@ from . import control  # noqa: E402
 from . import reservoir  # noqa: E402
 from . import vision  # noqa: E402
 from . import bodyscheme  # noqa: E402
+from . import datasets  # noqa: E402
 
 __all__ = [
     "__version__",
@@ -36,6 +37,7 @@ __all__ = [
     "control",
     "vision",
     "bodyscheme",
+    "datasets",
     "reservoir",
     "make_regressor",
     "load_regressor",

@@ -41,7 +41,8 @@ def test_a_64_bit_seed_is_kept_exactly():
         ({"mode": 1}, r"incremental_gp: option 'mode': expected a str, got 1 \(int\)"),
         ({"mode": "qr"}, r"incremental_gp: option 'mode': must be 'inverse' or 'cholesky', got 'qr'"),
         ({"lengthscale": "wide"}, r"option 'lengthscale': expected a finite float"),
-        ({"lengthscale": [1.0]}, r"incremental_gp: option 'lengthscale': expected a bool, int, float or str, got a list"),
+        ({"lengthscale": [1.0]}, r"incremental_gp: option 'lengthscale': expected a finite float .*, got \[1\] \(list\)"),
+        ({"lengthscale": {1.0}}, r"incremental_gp: option 'lengthscale': expected a bool, int, float, str or a list of reals, got a set"),
         ({"refactor_every": 2**70}, r"option 'refactor_every': int out of the 64-bit signed range"),
         ({"max_pts": 3}, r"unknown option 'max_pts'; known: .*max_points"),
     ],
@@ -128,3 +129,25 @@ def test_predict_then_update_on_the_same_sample_equals_the_reference_loop(name, 
     natural.save(str(tmp_path / "natural.bin"))
     reference.save(str(tmp_path / "reference.bin"))
     assert (tmp_path / "natural.bin").read_bytes() == (tmp_path / "reference.bin").read_bytes(), name
+
+
+@pytest.mark.parametrize("name", ["incremental_gp", "local_gp_set", "ssgpr"])
+def test_per_input_lengthscales_reach_the_kernel_from_a_list_or_an_array(name):
+    for value in ([0.5, 2.0, 4], (0.5, 2.0, 4.0), np.array([0.5, 2.0, 4.0])):
+        m = myoctl.make_regressor(name, 3, 1, lengthscales=value, signal_var=2.0)
+        np.testing.assert_array_equal(m.kernel.lengthscales, [0.5, 2.0, 4.0])
+    iso = myoctl.make_regressor(name, 3, 1, lengthscale=0.7)
+    np.testing.assert_array_equal(iso.kernel.lengthscales, [0.7] * 3)
+    with pytest.raises(ValueError, match=rf"{name}: option 'lengthscales': expected a list of 3 finite reals > 0, "
+                                         r"got \[1, 2\] \(list\)"):
+        myoctl.make_regressor(name, 3, 1, lengthscales=[1, 2])
+    with pytest.raises(ValueError, match=r"got \[1, -2, 1\] \(list\)"):
+        myoctl.make_regressor(name, 3, 1, lengthscales=[1, -2, 1])
+    with pytest.raises(ValueError, match="give it or 'lengthscale', not both"):
+        myoctl.make_regressor(name, 3, 1, lengthscales=[1, 2, 3], lengthscale=1.0)
+    with pytest.raises(ValueError, match=r"a list must be a 1-D sequence of real numbers, got shape \(1, 3\)"):
+        myoctl.make_regressor(name, 3, 1, lengthscales=np.ones((1, 3)))
+    with pytest.raises(ValueError, match="a list must be a 1-D sequence of real numbers"):
+        myoctl.make_regressor(name, 3, 1, lengthscales=["a", "b", "c"])
+    with pytest.raises(ValueError, match="expected a list of 3 finite reals"):
+        myoctl.make_regressor(name, 3, 1, lengthscales=[1, np.nan, 1])

@@ -19,7 +19,8 @@ std::string join(const std::vector<std::string>& names) {
 }  // namespace
 
 std::string option_type_name(const RegressorOption& value) {
-  static const char* const kNames[] = {"bool", "int", "float", "str"};
+  static const char* const kNames[] = {"bool", "int", "float", "str", "list"};
+  static_assert(std::variant_size_v<RegressorOption> == 5, "a name for each alternative");
   return kNames[value.index()];
 }
 
@@ -29,6 +30,12 @@ std::string option_to_string(const RegressorOption& value) {
   if (const auto* s = std::get_if<std::string>(&value)) return "\"" + *s + "\"";
   std::ostringstream out;
   out.precision(17);
+  if (const auto* list = std::get_if<std::vector<double>>(&value)) {
+    out << "[";
+    for (std::size_t i = 0; i < list->size(); ++i) out << (i ? ", " : "") << (*list)[i];
+    out << "]";
+    return out.str();
+  }
   out << std::get<double>(value);
   return out.str();
 }
@@ -88,6 +95,19 @@ bool RegressorOptionReader::flag(const std::string& key, bool fallback) const {
   const auto* b = std::get_if<bool>(v);
   if (b == nullptr) fail(key, "a bool", *v);
   return *b;
+}
+
+const std::vector<double>* RegressorOptionReader::reals(const std::string& key, std::size_t size,
+                                                        bool positive) const {
+  const RegressorOption* v = find(key);
+  if (v == nullptr) return nullptr;
+  const auto* list = std::get_if<std::vector<double>>(v);
+  const bool ok = list != nullptr && list->size() == size &&
+                  std::all_of(list->begin(), list->end(), [&](double x) { return std::isfinite(x) && (!positive || x > 0); });
+  if (!ok) {
+    fail(key, "a list of " + std::to_string(size) + (positive ? " finite reals > 0" : " finite reals"), *v);
+  }
+  return list;
 }
 
 const std::string* RegressorOptionReader::text(const std::string& key) const {

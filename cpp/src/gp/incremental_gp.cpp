@@ -510,8 +510,8 @@ namespace {
       "incremental_gp", "IncrementalGP",
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
         const RegressorOptionReader r("incremental_gp", o,
-                                      {"lengthscale", "signal_var", "noise_var", "max_points", "refactor_every", "refactor_lag",
-                                       "mode", "drop", "variance_floor"});
+                                      detail::with_kernel_options({"max_points", "refactor_every", "refactor_lag",
+                                                                   "mode", "drop", "variance_floor"}));
         IncrementalGPConfig s;
         s.max_points = r.integer("max_points", s.max_points, 1);
         s.n_outputs = n_outputs;

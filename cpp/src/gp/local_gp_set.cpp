@@ -246,9 +246,9 @@ namespace {
       "local_gp_set", "LocalGPSet",
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
         const RegressorOptionReader r("local_gp_set", o,
-                                      {"lengthscale", "signal_var", "noise_var", "max_models",
-                                       "max_points_per_model", "min_closeness", "n_pred", "refactor_every", "refactor_lag", "mode",
-                                       "drop", "variance_floor"});
+                                      detail::with_kernel_options({"max_models", "max_points_per_model", "min_closeness",
+                                                                   "n_pred", "refactor_every", "refactor_lag", "mode",
+                                                                   "drop", "variance_floor"}));
         LocalGPSetConfig s;
         s.max_models = r.integer("max_models", s.max_models, 1);
         s.model.max_points = r.integer("max_points_per_model", s.model.max_points, 1);

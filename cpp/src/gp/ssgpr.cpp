@@ -144,7 +144,7 @@ namespace {
       "ssgpr", "SSGPR",
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
         const RegressorOptionReader r("ssgpr", o,
-                                      {"lengthscale", "signal_var", "noise_var", "n_features", "seed", "variance_floor"});
+                                      detail::with_kernel_options({"n_features", "seed", "variance_floor"}));
         SSGPRConfig s;
         s.n_features = r.integer("n_features", s.n_features, 1);
         s.n_outputs = n_outputs;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "myoctl/core/regressor_options.h"
 
@@ -90,6 +91,25 @@ TEST(RegressorOption, TypeNamesAndValuesAsErrorsShowThem) {
   EXPECT_EQ(option_type_name(RegressorOption(std::string("a"))), "str");
   EXPECT_EQ(option_to_string(RegressorOption(0.1)), "0.10000000000000001");
   EXPECT_EQ(option_to_string(RegressorOption(false)), "false");
+}
+
+TEST(RegressorOptionReader, AListOfRealsHasItsSizeAndRange) {
+  const RegressorOptions o{{"ls", std::vector<double>{0.5, 2.0}}, {"bad", std::vector<double>{1.0, -1.0}},
+                           {"scalar", 2.0}};
+  const RegressorOptionReader r("m", o, {"ls", "bad", "scalar", "absent"});
+  ASSERT_NE(r.reals("ls", 2, true), nullptr);
+  EXPECT_EQ(*r.reals("ls", 2, true), (std::vector<double>{0.5, 2.0}));
+  EXPECT_EQ(r.reals("absent", 2, true), nullptr);
+  EXPECT_TRUE(r.has("ls"));
+  EXPECT_FALSE(r.has("absent"));
+  EXPECT_EQ(error_of([&] { r.reals("ls", 3, true); }),
+            "m: option 'ls': expected a list of 3 finite reals > 0, got [0.5, 2] (list)");
+  EXPECT_EQ(error_of([&] { r.reals("bad", 2, true); }),
+            "m: option 'bad': expected a list of 2 finite reals > 0, got [1, -1] (list)");
+  EXPECT_NE(r.reals("bad", 2, false), nullptr);
+  EXPECT_EQ(error_of([&] { r.reals("scalar", 2, true); }),
+            "m: option 'scalar': expected a list of 2 finite reals > 0, got 2 (float)");
+  EXPECT_EQ(error_of([&] { r.real("ls", 1.0); }).rfind("m: option 'ls': expected a finite float", 0), 0u);
 }
 
 }  // namespace

@@ -1,10 +1,11 @@
 // Typed options of the online-regressor registry (online_regressor.h), and
 // the one reader every factory uses to take them apart.
 //
-// An option is a flag, a whole number, a real number or a name (the value of
-// an enum, e.g. "mode": "cholesky"). From Python, bool, int, float and str map
-// to these four; a whole number keeps all 64 bits (a seed above 2^53 stays
-// exact).
+// An option is a flag, a whole number, a real number, a name (the value of
+// an enum, e.g. "mode": "cholesky") or a list of real numbers (one per input,
+// e.g. "lengthscales"). From Python, bool, int, float, str and a sequence or
+// 1-D array of numbers map to these five; a whole number keeps all 64 bits (a
+// seed above 2^53 stays exact).
 #pragma once
 
 #include <cstdint>
@@ -15,15 +16,15 @@
 
 namespace myoctl {
 
-using RegressorOption = std::variant<bool, std::int64_t, double, std::string>;
+using RegressorOption = std::variant<bool, std::int64_t, double, std::string, std::vector<double>>;
 
 // Options for a factory: name -> value.
 using RegressorOptions = std::map<std::string, RegressorOption>;
 
-// "bool", "int", "float" or "str" (the Python names: the options mostly come
-// from Python).
+// "bool", "int", "float", "str" or "list" (the Python names: the options
+// mostly come from Python).
 std::string option_type_name(const RegressorOption& value);
-// The value as an error message shows it: true, 30, 2.5, "tanh".
+// The value as an error message shows it: true, 30, 2.5, "tanh", [0.5, 2].
 std::string option_to_string(const RegressorOption& value);
 
 // Reads one model's options by type. Every error is std::invalid_argument
@@ -44,6 +45,9 @@ class RegressorOptionReader {
   std::uint64_t seed(const std::string& key, std::uint64_t fallback) const;
   // A bool.
   bool flag(const std::string& key, bool fallback) const;
+  // A list of exactly `size` finite reals, each > 0 when `positive`; nullptr
+  // when absent (the caller has its own fallback).
+  const std::vector<double>* reals(const std::string& key, std::size_t size, bool positive) const;
   // A str naming an enum value, turned into it by the enum's own parser:
   // parse(where, name) -> T, which throws std::invalid_argument naming
   // `where` ("<model>: option '<key>'") for a name it does not know (e.g.
@@ -53,6 +57,10 @@ class RegressorOptionReader {
     const std::string* name = text(key);
     return name == nullptr ? fallback : parse(where(key), *name);
   }
+
+  // Whether `key` was given; the model's name.
+  bool has(const std::string& key) const { return find(key) != nullptr; }
+  const std::string& model() const { return model_; }
 
  private:
   // The str option `key`, nullptr when absent; throws for another type.

@@ -66,6 +66,8 @@ N_PROBES = 64
 NOISE_VAR = 1e-2
 FORGETTING = 0.99
 PCESN_UNITS = 50
+# The registered learners that are reservoirs with a Bayesian readout.
+RESERVOIRS = ("pcesn", "esn")
 ESN_UNITS = 100
 
 # Learner settings: small enough that 10^6 updates of every learner run in a
@@ -87,7 +89,7 @@ def rss_bytes() -> int:
 
 
 def settings(learner: str) -> list[dict]:
-    forgets = learner in ("bayesian_linear_regression", "pcesn")
+    forgets = learner in ("bayesian_linear_regression", *RESERVOIRS)
     return [dict(excitation=e, forgetting=f) for e in ("rich", "poor")
             for f in ((None, FORGETTING) if forgets else (None,))]
 
@@ -183,9 +185,15 @@ def run_setting(learner: str, excitation: str, forgetting: float | None, updates
 
     if learner == "echo_state_network":
         model = reservoir.EchoStateNetwork(D, ESN_UNITS, seed=seed)
-    elif learner == "pcesn":
-        model = reservoir.PCESN(D, 1, n_components=0, n_units=PCESN_UNITS, noise_var=NOISE_VAR,
-                                forgetting=forgetting or 1.0, seed=seed)
+    elif learner in RESERVOIRS:
+        # Both without a PCA layer (whose features the exact check would not
+        # see): "esn" through the registry, "pcesn" as the class.
+        if learner == "esn":
+            model = myoctl.make_regressor("esn", D, 1, n_units=PCESN_UNITS, noise_var=NOISE_VAR,
+                                          forgetting=forgetting or 1.0, seed=seed)
+        else:
+            model = reservoir.PCESN(D, 1, n_components=0, n_units=PCESN_UNITS, noise_var=NOISE_VAR,
+                                    forgetting=forgetting or 1.0, seed=seed)
         exact = WeightedLeastSquares(model.n_features, forgetting, 1.0, NOISE_VAR)
         features = np.zeros((CHUNK, model.n_features))
     elif learner == "bayesian_linear_regression":
@@ -207,7 +215,7 @@ def run_setting(learner: str, excitation: str, forgetting: float | None, updates
         if learner == "echo_state_network":
             time_python(lambda i: model.step(X[i]), n, times, done)
             nan += int(not np.isfinite(model.state).all())
-        elif learner == "pcesn":
+        elif learner in RESERVOIRS:
             for i in range(n):
                 t0 = time.perf_counter_ns()
                 model.update(X[i], Y[i])
@@ -242,7 +250,7 @@ def run_setting(learner: str, excitation: str, forgetting: float | None, updates
         "rss_growth_bytes": rss_end - rss_start,
         "update_ms": {"median": float(np.median(t_ms)), "p99": float(np.quantile(t_ms, 0.99)),
                       "p99.9": float(np.quantile(t_ms, 0.999)), "max": float(t_ms[-1])},
-        "timer": "python" if learner in ("pcesn", "echo_state_network") else "c++",
+        "timer": "python" if learner in (*RESERVOIRS, "echo_state_network") else "c++",
         "runtime_s": time.perf_counter() - start,
     }
 
@@ -250,7 +258,7 @@ def run_setting(learner: str, excitation: str, forgetting: float | None, updates
 def count_nan(learner: str, model, probes) -> int:
     if learner == "echo_state_network":
         return 0  # its state is checked after every chunk
-    if learner == "pcesn":
+    if learner in RESERVOIRS:
         # predict() would advance the stream: probe a copy of the readout on
         # features c = [reservoir state in (-1, 1), raw input, 1] instead.
         readout = model.readout
@@ -263,7 +271,7 @@ def count_nan(learner: str, model, probes) -> int:
 
 
 def checkpoint_drift(learner: str, model, exact, probes) -> float | None:
-    if learner in ("bayesian_linear_regression", "pcesn"):
+    if learner in ("bayesian_linear_regression", *RESERVOIRS):
         blr = model if learner == "bayesian_linear_regression" else model.readout
         M, S = exact.solve()
         return max(rel(blr.weights, M), rel(blr.covariance, S))

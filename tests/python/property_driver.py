@@ -402,7 +402,7 @@ def _local_trained():
 
 FACTORIES = {
     _core.OnlineRegressor: [lambda n=n: _fitted(_core.make_regressor(n, 2, 1))
-                            for n in ("incremental_gp", "local_gp_set", "ssgpr", "bayesian_linear_regression", "pcesn")]
+                            for n in _core.registered_regressors()]
                            + [lambda: _core.make_regressor("incremental_gp", 3, 2)],
     _core.Prediction: [lambda: _fitted(_core.make_regressor("incremental_gp", 2, 1)).predict(np.zeros(2))],
     gp.Kernel: [lambda: gp.SEKernel(np.ones(2)), lambda: gp.LinearKernel(), lambda: gp.SEKernel(np.ones(3), 2.0, 0.1)],

@@ -378,6 +378,22 @@ def test_pcesn_and_bayesian_regression_are_registered_online_regressors():
         _core.make_regressor("pcesn", 4, 2, units=40)
 
 
+def test_the_online_esn_is_registered_and_loads_back_as_itself(tmp_path):
+    """make_regressor("esn"): an online ESN with a Bayesian readout (a PC-ESN
+    without its PCA layer) under its own name."""
+    model = _core.make_regressor("esn", 4, 2, n_units=40, feedback_scale=0.0, seed=2)
+    assert isinstance(model, PCESN) and model.name == "esn" and model.pca is None and model.n_features == 45
+    rng = np.random.default_rng(3)
+    model.update_sequence(rng.normal(size=(30, 4)), rng.normal(size=(30, 2)))
+    model.save(str(tmp_path / "esn.bin"))
+    loaded = _core.load_regressor(str(tmp_path / "esn.bin"))
+    assert loaded.name == "esn" and PCESN.load(str(tmp_path / "esn.bin")).name == "esn"
+    u = rng.normal(size=4)
+    np.testing.assert_array_equal(loaded.predict(u).mean, model.predict(u).mean)
+    with pytest.raises(ValueError, match="esn: unknown option 'n_components'"):
+        _core.make_regressor("esn", 4, 2, n_components=2)
+
+
 def test_sequence_calls_release_the_gil():
     model = PCESN(21, 7, n_components=10, n_units=400, seed=1)
     U = np.random.default_rng(0).normal(size=(3000, 21))

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "myoctl/core/archive.h"
 #include "myoctl/core/batch_update.h"
@@ -43,39 +45,54 @@ std::unique_ptr<BayesianLinearRegression> make_readout(const PcesnConfig& c) {
   return std::make_unique<BayesianLinearRegression>(b);
 }
 
-// Registry entry: make_regressor("pcesn", n_inputs, n_outputs, options).
+// The registry options of a PC-ESN ("pcesn") or, without the PCA layer's
+// options, of an online ESN ("esn").
+PcesnConfig config_from_options(const char* model, Index n_inputs, Index n_outputs, const RegressorOptions& o,
+                                bool with_pca) {
+  std::vector<std::string> known{"n_units", "spectral_radius", "input_scale", "sparsity", "leak_rate", "activation",
+                                 "feedback_scale", "bias_scale", "prior_var", "noise_var", "forgetting", "seed"};
+  if (with_pca) known.insert(known.end(), {"n_components", "pca_learning_rate", "pca_decay", "pca_activation"});
+  const RegressorOptionReader r(model, o, known);
+  const auto activation = [](const std::string& where, const std::string& name) {
+    return parse_activation(name, where);
+  };
+  PcesnConfig c;
+  c.n_inputs = n_inputs;
+  c.n_outputs = n_outputs;
+  c.esn.n_units = r.integer("n_units", c.esn.n_units, 1);
+  c.esn.spectral_radius = r.real("spectral_radius", c.esn.spectral_radius);
+  c.esn.input_scale = r.real("input_scale", c.esn.input_scale);
+  c.esn.sparsity = r.real("sparsity", c.esn.sparsity);
+  c.esn.leak_rate = r.real("leak_rate", c.esn.leak_rate);
+  c.esn.activation = r.choice("activation", activation, c.esn.activation);
+  c.esn.feedback_scale = r.real("feedback_scale", c.esn.feedback_scale);
+  c.esn.bias_scale = r.real("bias_scale", c.esn.bias_scale);
+  c.prior_var = r.real("prior_var", c.prior_var);
+  c.noise_var = r.real("noise_var", c.noise_var);
+  c.forgetting = r.real("forgetting", c.forgetting);
+  c.esn.seed = r.seed("seed", c.esn.seed);
+  if (with_pca) {
+    c.n_components = r.integer("n_components", c.n_components, 0);
+    c.pca_activation = r.choice("pca_activation", activation, c.pca_activation);
+    c.pca_learning_rate = r.real("pca_learning_rate", c.pca_learning_rate);
+    c.pca_decay = r.real("pca_decay", c.pca_decay);
+  }
+  return c;
+}
+
+// Registry entries: make_regressor("pcesn" or "esn", n_inputs, n_outputs,
+// options); load_regressor() of either archive type.
 const bool registered = [] {
   register_regressor(
       PCESN::kRegistryName, PCESN::kArchiveType,
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
-        const RegressorOptionReader r(PCESN::kRegistryName, o,
-                                      {"n_components", "n_units", "spectral_radius", "input_scale", "sparsity",
-                                       "leak_rate", "activation", "feedback_scale", "bias_scale",
-                                       "pca_learning_rate", "pca_decay", "pca_activation", "prior_var", "noise_var",
-                                       "forgetting", "seed"});
-        PcesnConfig c;
-        c.n_inputs = n_inputs;
-        c.n_outputs = n_outputs;
-        c.n_components = r.integer("n_components", c.n_components, 0);
-        c.esn.n_units = r.integer("n_units", c.esn.n_units, 1);
-        c.esn.spectral_radius = r.real("spectral_radius", c.esn.spectral_radius);
-        c.esn.input_scale = r.real("input_scale", c.esn.input_scale);
-        c.esn.sparsity = r.real("sparsity", c.esn.sparsity);
-        c.esn.leak_rate = r.real("leak_rate", c.esn.leak_rate);
-        const auto activation = [](const std::string& where, const std::string& name) {
-          return parse_activation(name, where);
-        };
-        c.esn.activation = r.choice("activation", activation, c.esn.activation);
-        c.pca_activation = r.choice("pca_activation", activation, c.pca_activation);
-        c.esn.feedback_scale = r.real("feedback_scale", c.esn.feedback_scale);
-        c.esn.bias_scale = r.real("bias_scale", c.esn.bias_scale);
-        c.pca_learning_rate = r.real("pca_learning_rate", c.pca_learning_rate);
-        c.pca_decay = r.real("pca_decay", c.pca_decay);
-        c.prior_var = r.real("prior_var", c.prior_var);
-        c.noise_var = r.real("noise_var", c.noise_var);
-        c.forgetting = r.real("forgetting", c.forgetting);
-        c.esn.seed = r.seed("seed", c.esn.seed);
-        return std::make_unique<PCESN>(c);
+        return std::make_unique<PCESN>(config_from_options(PCESN::kRegistryName, n_inputs, n_outputs, o, true));
+      },
+      [](const std::string& path) -> std::unique_ptr<OnlineRegressor> { return PCESN::load(path); });
+  register_regressor(
+      PCESN::kEsnRegistryName, PCESN::kEsnArchiveType,
+      [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
+        return PCESN::online_esn(config_from_options(PCESN::kEsnRegistryName, n_inputs, n_outputs, o, false));
       },
       [](const std::string& path) -> std::unique_ptr<OnlineRegressor> { return PCESN::load(path); });
   return true;
@@ -116,6 +133,16 @@ PCESN::Parts PCESN::make_parts(const PcesnConfig& given) {
 }
 
 PCESN::PCESN(const PcesnConfig& config) : PCESN(make_parts(config)) { (void)registered; }
+
+std::unique_ptr<PCESN> PCESN::online_esn(const PcesnConfig& config) {
+  if (config.n_components != 0) {
+    throw_argument_error("n_components", "must be 0 for an online ESN (it has no PCA layer), got " +
+                                             std::to_string(config.n_components));
+  }
+  auto model = std::make_unique<PCESN>(config);
+  model->online_esn_ = true;
+  return model;
+}
 
 PCESN::PCESN(Parts parts)
     : config_(parts.config), esn_(std::move(parts.esn)), pca_(std::move(parts.pca)), blr_(std::move(parts.blr)) {
@@ -252,7 +279,7 @@ void PCESN::reset_state() {
 }
 
 void PCESN::save(const std::string& path) const {
-  ArchiveWriter w(kArchiveType, kArchiveVersion);
+  ArchiveWriter w(online_esn_ ? kEsnArchiveType : kArchiveType, kArchiveVersion);
   const PcesnConfig& c = config_;
   w.put("n_inputs", static_cast<std::int64_t>(c.n_inputs));
   w.put("n_outputs", static_cast<std::int64_t>(c.n_outputs));
@@ -268,7 +295,9 @@ void PCESN::save(const std::string& path) const {
 }
 
 std::unique_ptr<PCESN> PCESN::load(const std::string& path) {
-  ArchiveReader r(path, kArchiveType, kArchiveVersion);
+  // Either archive type; an online ESN's must have no PCA layer.
+  const bool online_esn = archive_type(path) == kEsnArchiveType;
+  ArchiveReader r(path, online_esn ? kEsnArchiveType : kArchiveType, kArchiveVersion);
   EchoStateNetwork esn = EchoStateNetwork::read_entries(r, "esn.", path);
   std::unique_ptr<BayesianLinearRegression> blr = BayesianLinearRegression::read_entries(r, "blr.", path);
   PcesnConfig c;
@@ -298,9 +327,12 @@ std::unique_ptr<PCESN> PCESN::load(const std::string& path) {
       blr->n_features() != e.n_units + layer + 1 || blr->n_outputs() != c.n_outputs) {
     r.fail("corrupt PCESN (parts of inconsistent sizes)");
   }
+  if (online_esn && c.n_components != 0) r.fail("corrupt OnlineESN (it has a PCA layer)");
   Vector last_output = r.get_vector("last_output", c.n_outputs);
-  return std::unique_ptr<PCESN>(
+  std::unique_ptr<PCESN> model(
       new PCESN(Parts{c, std::move(esn), std::move(pca), std::move(blr), std::move(last_output)}));
+  model->online_esn_ = online_esn;
+  return model;
 }
 
 }  // namespace myoctl::reservoir

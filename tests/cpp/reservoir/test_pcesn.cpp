@@ -7,6 +7,7 @@
 #include <iterator>
 #include <limits>
 
+#include "myoctl/core/archive.h"
 #include "myoctl/core/online_regressor.h"
 #include "myoctl/core/rng.h"
 #include "myoctl/reservoir/pcesn.h"
@@ -375,6 +376,44 @@ TEST(PCESN, ForgettingReadoutStaysFiniteWithAFeatureNeverExcited) {
   EXPECT_LE(model.readout().covariance().diagonal().maxCoeff(), 1e6);
   const Prediction p = model.predict(u);
   EXPECT_TRUE(p.mean.allFinite() && std::isfinite(p.variance));
+}
+
+// The registry's "esn": a PC-ESN without its PCA layer under its own name and
+// archive type; it saves and loads back as itself, through the registry and
+// through PCESN::load.
+TEST(PCESN, TheOnlineEsnIsAPcesnWithoutPcaThatKeepsItsName) {
+  const auto model = make_regressor("esn", 4, 2, {{"n_units", std::int64_t{30}}, {"seed", std::int64_t{3}}});
+  ASSERT_EQ(model->name(), "esn");
+  auto* esn = dynamic_cast<PCESN*>(model.get());
+  ASSERT_NE(esn, nullptr);
+  EXPECT_TRUE(esn->is_online_esn());
+  EXPECT_EQ(esn->pca(), nullptr);
+  EXPECT_EQ(esn->n_features(), 30 + 4 + 1);
+  // The same network as a PCESN of that config, step for step.
+  PCESN twin(esn->config());
+  EXPECT_FALSE(twin.is_online_esn());
+  EXPECT_EQ(twin.name(), "pcesn");
+  Rng rng(14);
+  Vector a(2), b(2);
+  for (int t = 0; t < 40; ++t) {
+    const Vector u = rng.normal_vector(4), y = rng.normal_vector(2);
+    esn->update(u, y, a);
+    twin.update(u, y, b);
+    ASSERT_EQ(a, b);
+  }
+  const std::string path = temp_path("online_esn.bin");
+  esn->save(path);
+  EXPECT_EQ(archive_type(path), PCESN::kEsnArchiveType);
+  const auto loaded = load_regressor(path);
+  EXPECT_EQ(loaded->name(), "esn");
+  EXPECT_TRUE(PCESN::load(path)->is_online_esn());
+  const Vector u = rng.normal_vector(4);
+  EXPECT_EQ(loaded->predict(u).mean, esn->predict(u).mean);
+  std::remove(path.c_str());
+  // The PCA layer's options are not the ESN's.
+  EXPECT_THROW(make_regressor("esn", 4, 2, {{"n_components", std::int64_t{2}}}), std::invalid_argument);
+  PcesnConfig with_pca = small_config();
+  EXPECT_THROW(PCESN::online_esn(with_pca), std::invalid_argument);
 }
 
 TEST(PCESN, ConfigNestsTheReservoirsWithTheDerivedFieldsFilledIn) {

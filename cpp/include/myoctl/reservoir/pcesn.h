@@ -97,11 +97,20 @@ class PCESN final : public OnlineRegressor {
  public:
   explicit PCESN(const PcesnConfig& config);
 
+  // The registry's "esn": an online echo state network with a Bayesian
+  // readout, which is a PC-ESN without its PCA layer (config.n_components
+  // must be 0; the paper's Fig. 3 ablation). It differs only in its name()
+  // ("esn") and archive type ("OnlineESN"), so that it saves and loads back
+  // as what it was made.
+  static std::unique_ptr<PCESN> online_esn(const PcesnConfig& config);
+  // True for a model made by online_esn() (or loaded from its archive).
+  bool is_online_esn() const { return online_esn_; }
+
   const PcesnConfig& config() const { return config_; }
   Index n_inputs() const override { return config_.n_inputs; }
   Index n_outputs() const override { return config_.n_outputs; }
   Index n_features() const { return blr_->n_features(); }
-  std::string name() const override { return kRegistryName; }
+  std::string name() const override { return online_esn_ ? kEsnRegistryName : kRegistryName; }
 
   // OnlineRegressor: one stream step each (see the file comment).
   void update(const VectorRef& u, const VectorRef& y) override;
@@ -149,10 +158,13 @@ class PCESN final : public OnlineRegressor {
   // The output fed back at the next step (dim n_outputs).
   const Vector& fed_back_output() const { return last_output_; }
 
+  // Loads a PCESN or an online ESN archive (either type).
   static std::unique_ptr<PCESN> load(const std::string& path);
 
   static constexpr const char* kRegistryName = "pcesn";
   static constexpr const char* kArchiveType = "PCESN";
+  static constexpr const char* kEsnRegistryName = "esn";
+  static constexpr const char* kEsnArchiveType = "OnlineESN";
   static constexpr std::uint32_t kArchiveVersion = 1;
 
  private:
@@ -172,6 +184,7 @@ class PCESN final : public OnlineRegressor {
   void prepare(const double* u);
 
   PcesnConfig config_;
+  bool online_esn_ = false;  // made by online_esn(): name and archive type
   EchoStateNetwork esn_;
   std::optional<HebbianPCA> pca_;
   std::unique_ptr<BayesianLinearRegression> blr_;

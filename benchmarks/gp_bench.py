@@ -181,9 +181,9 @@ def mean_only(n_exact, n_online, n_models, n_points, n_features, calls, rng):
     Q = X[-calls:] + 0.1 * rng.standard_normal((calls, D))
     rows = []
 
-    def row(name, n, model, timer):
-        full = stats(timer(model, Q, True))
-        mean = stats(timer(model, Q, False))
+    def row(name, n, model, timer, queries=Q):
+        full = stats(timer(model, queries, True))
+        mean = stats(timer(model, queries, False))
         rows.append({"model": name, "N": n, "with_variance": full, "mean_only": mean,
                      "speedup": full["median_ms"] / mean["median_ms"]})
 
@@ -203,9 +203,7 @@ def mean_only(n_exact, n_online, n_models, n_points, n_features, calls, rng):
         Xc = centres + 0.8 * rng.uniform(-1, 1, size=(n_models, D))
         s.update_sequence(Xc, np.sin(Xc[:, :M]))
     Qs = centres[rng.integers(n_models, size=calls)] + 0.8 * rng.uniform(-1, 1, size=(calls, D))
-    full, mean = stats(_bench.time_predict(s, Qs, True)), stats(_bench.time_predict(s, Qs, False))
-    rows.append({"model": "LocalGPSet (n_pred 2)", "N": f"{n_models} x {n_points}", "with_variance": full,
-                 "mean_only": mean, "speedup": full["median_ms"] / mean["median_ms"]})
+    row("LocalGPSet (n_pred 2)", f"{n_models} x {n_points}", s, _bench.time_predict, Qs)
     sparse = gp.SSGPR(n_features, kernel(), n_outputs=M)
     sparse.update_sequence(X[:n_online], Y[:n_online])
     row("SSGPR", f"F = {n_features}", sparse, _bench.time_predict)

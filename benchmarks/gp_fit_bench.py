@@ -10,9 +10,10 @@ elsewhere). myoctl flushes them (gp/se_kernel.h: a kernel value below the smalle
 core/flush_subnormals.h: the likelihood and the fit run with flush-to-zero).
 
 Data: the UR10 stream's hyperparameter part (``urPicknPlaceHyper``, 18
-inputs q, q̇, q̈ and 6 torques, standardised), read from ``--data`` when the
-file is there (shared/data, never copied into the project), else a
-synthetic robot-like stream of the same shape (recorded in the JSON).
+inputs q, q̇, q̈ and 6 torques, standardised) through ``myoctl.datasets``,
+from ``--data`` when the file is there (shared/data, never copied into the
+project), else a synthetic robot-like stream of the same shape (recorded in
+the JSON).
 
 - ``evaluations``: N = 1000, isotropic lengthscale 3 … 0.05, the median of
   3 calls of ``gp.log_marginal_likelihood`` (value + gradient), with the
@@ -41,19 +42,18 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from machine_info import machine  # noqa: E402
 import myoctl  # noqa: E402
-from myoctl import gp  # noqa: E402
+from myoctl import datasets, gp  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
-DEFAULT_DATA = HERE.parent.parent / "shared" / "data" / "URpickNplace.mat"
+DEFAULT_DATA = HERE.parent.parent / "shared" / "data" / datasets.UR10_FILE
 TINY = np.finfo(float).tiny
 
 
 def load(path, n, rng):
     if path.exists():
-        import scipy.io
-
-        H = scipy.io.loadmat(str(path))["urPicknPlaceHyper"].astype(float)
-        source = f"{path.name}: urPicknPlaceHyper"
+        hyper = datasets.load_ur10(path).hyper
+        H = np.hstack([hyper.inputs, hyper.targets])
+        source = hyper.source
     else:
         t = np.linspace(0, 40 * np.pi, 2000)[:, None]
         phase = rng.uniform(0, 2 * np.pi, size=(1, 6))

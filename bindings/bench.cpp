@@ -148,20 +148,11 @@ void bind_gp_timing(py::module_& m) {
       "Seconds of each of `count` fixed rank-one updates of an n×n matrix, paced by period_s as time_update: the "
       "machine's jitter floor for an O(n²) step.");
 
-  m.def(
-      "time_predict",
-      [](OnlineRegressor& model, const MatrixRef& X, bool with_variance) {
-        return time_predictions(model, X, with_variance);
-      },
-      "model"_a, "X"_a, "with_variance"_a = true,
-      "Seconds of each allocation-free prediction: predict_into (mean and variance), or predict_mean_into with "
-      "with_variance=False.");
-  m.def(
-      "time_gp_predict",
-      [](GaussianProcess& g, const MatrixRef& X, bool with_variance) {
-        return time_predictions(g, X, with_variance);
-      },
-      "gp"_a, "X"_a, "with_variance"_a = true, "time_predict for a fitted GaussianProcess (its own workspace).");
+  m.def("time_predict", &time_predictions<OnlineRegressor>, "model"_a, "X"_a, "with_variance"_a = true,
+        "Seconds of each allocation-free prediction: predict_into (mean and variance), or predict_mean_into with "
+        "with_variance=False.");
+  m.def("time_gp_predict", &time_predictions<GaussianProcess>, "model"_a, "X"_a, "with_variance"_a = true,
+        "time_predict for a fitted GaussianProcess (its own workspace).");
 
   m.def(
       "time_refit",

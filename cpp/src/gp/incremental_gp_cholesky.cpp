@@ -29,16 +29,13 @@ class IncrementalGP::CholeskyStrategy final : public IncrementalGP::Strategy {
   }
 
   // α = K_y⁻¹ Y is kept only for the drop score; without it the mean is
-  // βᵀ(L⁻¹k*), one forward solve.
+  // βᵀ(L⁻¹k*), explain()'s forward solve (its variance term is O(N) more).
   void mean(const IncrementalGP& g, Eigen::Ref<Vector> mean, Workspace& ws) const override {
-    const Index n = g.n_;
-    if (g.scores_) {
-      mean.noalias() = g.alpha_.topRows(n).transpose() * ws.k.head(n);
+    if (!g.scores_) {
+      explain(g, mean, ws);
       return;
     }
-    ws.v.head(n) = ws.k.head(n);
-    g.S_.solve_lower_in_place(n, ws.v);
-    mean.noalias() = g.beta_.topRows(n).transpose() * ws.v.head(n);
+    mean.noalias() = g.alpha_.topRows(g.n_).transpose() * ws.k.head(g.n_);
   }
 
   void add(IncrementalGP& g, const VectorRef& x, const VectorRef& y) const override {

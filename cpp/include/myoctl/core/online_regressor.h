@@ -57,13 +57,12 @@ class OnlineRegressor {
 
   // The mean of predict_into() alone, into `mean` (dim n_outputs), for a
   // controller that does not use the variance: where the variance dominates
-  // the cost it is skipped (IncrementalGP, LocalGPSet: O(N (D + M)) instead of
-  // O(N²) per model; BayesianLinearRegression, PCESN: O(F M) instead of
+  // the cost it is skipped (IncrementalGP, LocalGPSet: O(N (D + M)) instead
+  // of O(N²) per model; BayesianLinearRegression, PCESN: O(F M) instead of
   // O(F²); SSGPR saves nothing: the solve its mean needs gives the variance
-  // for O(F) more). The same checks
-  // and, for a recurrent model, the same stream step as predict_into(); equal
-  // to its mean up to rounding. Never allocates. The default calls
-  // predict_into().
+  // for O(F) more). The same checks and, for a recurrent model, the same
+  // stream step as predict_into(); equal to its mean up to rounding. Never
+  // allocates. The default calls predict_into().
   virtual void predict_mean_into(const VectorRef& x, Eigen::Ref<Vector> mean) { predict_into(x, mean); }
 
   // predict_mean_into() into a new vector (allocates it).

@@ -22,9 +22,9 @@
 // a predict(), completes that prediction's step (the reservoir does not step
 // again; the PCA layer and the readout learn from the features predict()
 // used; the prior mean returned is predict()'s mean), so the loop gives
-// exactly what update(u, y) alone gives. Any other call in between (a
-// predict on another u, reset_state, save/load) leaves nothing to complete,
-// and update() steps as usual. A stream whose input really repeats (a robot
+// exactly what update(u, y) alone gives. A predict on another u, or
+// reset_state, in between leaves nothing to complete (so does loading: a
+// loaded model has no prediction pending), and update() steps as usual. A stream whose input really repeats (a robot
 // at rest) is still stepped once per sample: only an update completes a
 // prediction, and only the one directly after it.
 // Output feedback is on when esn.feedback_scale > 0; the outputs y are then fed

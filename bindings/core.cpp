@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <new>
+#include <optional>
 #include <unordered_map>
 
 #include "bindings.h"
 #include "myoctl/core/archive.h"
 #include "myoctl/core/errors.h"
 #include "myoctl/core/online_regressor.h"
+#include "myoctl/core/stream_evaluation.h"
 #include "myoctl/core/version.h"
 
 namespace myoctl::bindings {
@@ -199,6 +201,51 @@ OnlineRegressor
     The concrete class (e.g. myoctl.gp.IncrementalGP).)");
   m.def("load_regressor", &load_regressor, py::arg("path"),
         "Load any registered online regressor from a file written by its save(); returns the concrete class.");
+  m.def(
+      "evaluate_stream",
+      [](OnlineRegressor& model, const MatrixRef& X, std::optional<Matrix> Y, bool learn, bool with_variance) {
+        if (learn && !Y) throw_argument_error("Y", "targets are needed when learn is true");
+        const Matrix none(0, model.n_outputs());
+        StreamEvaluation e;
+        {
+          // Keeps the GIL: the reservoir classes keep it for every call instead of taking the lock.
+          ObjectLock<Gil::kKeep> lock(model);
+          e = evaluate_stream(model, X, Y ? *Y : none, StreamEvaluationConfig{learn, with_variance});
+        }
+        py::dict out;
+        out["predictions"] = e.predictions;
+        out["variances"] = e.variances;
+        out["predict_seconds"] = py::array_t<double>(static_cast<py::ssize_t>(e.predict_seconds.size()),
+                                                     e.predict_seconds.data());
+        out["update_seconds"] = py::array_t<double>(static_cast<py::ssize_t>(e.update_seconds.size()),
+                                                    e.update_seconds.data());
+        return out;
+      },
+      py::arg("model"), py::arg("X"), py::arg("Y") = py::none(), py::arg("learn") = true,
+      py::arg("with_variance") = false, R"(The online protocol over a stream, in C++: for each row t of X, predict,
+then (with ``learn``) learn row t of Y; the prediction at t is made before
+row t is learned. The update after a prediction on the same row completes
+that stream step (a PCESN's reservoir steps once per row).
+
+Parameters
+----------
+model : OnlineRegressor
+X : (T, n_inputs) array
+Y : (T, n_outputs) array, or None when ``learn`` is false
+learn : bool
+    False: predict only (a test set after training).
+with_variance : bool
+    Also the predictive variances (predict instead of predict_mean).
+
+Returns
+-------
+dict
+    ``predictions`` (T, n_outputs), ``variances`` (T,) or empty,
+    ``predict_seconds`` (T,) and ``update_seconds`` (T,) or empty: the
+    wall-clock time of each call.
+
+Every row is checked (shapes, NaN/Inf) before the first is used. Holds the
+model's lock and the GIL for the whole call.)");
   m.def("registered_regressors", &registered_regressors, "Names of the registered online regressors, sorted.");
 }
 

@@ -118,8 +118,11 @@ def _coerce(tp, value: Any, where: str) -> Any:
 
 
 def _check_range(meta: Mapping[str, Any], value: Any, where: str) -> None:
-    if meta.get("choices") is not None and value not in meta["choices"]:
-        raise ConfigError(f"{where}: must be one of {', '.join(map(str, meta['choices']))}; got {value!r}")
+    if meta.get("choices") is not None:
+        # A tuple setting with choices (e.g. the methods run) takes each element from them.
+        for v in value if isinstance(value, tuple) else (value,):
+            if v not in meta["choices"]:
+                raise ConfigError(f"{where}: must be one of {', '.join(map(str, meta['choices']))}; got {v!r}")
     if meta.get("range") is None or value is None:
         return
     lo, hi, lo_in, hi_in = _parse_interval(meta["range"])

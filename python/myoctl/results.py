@@ -113,3 +113,13 @@ def figure_backend() -> None:
     import matplotlib
 
     matplotlib.use("Agg", force=True)
+
+
+def save_figure(fig, out_dir: str, name: str) -> str:
+    """Lays out and writes ``fig`` as ``out_dir/name`` (120 dpi), closes it and returns ``name``."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, name), dpi=120)
+    plt.close(fig)
+    return name

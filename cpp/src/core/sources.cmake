@@ -6,5 +6,6 @@ set(MYOCTL_CORE_SOURCES
   src/core/online_regressor.cpp
   src/core/regressor_options.cpp
   src/core/rng.cpp
+  src/core/stream_evaluation.cpp
   src/core/version.cpp
 )

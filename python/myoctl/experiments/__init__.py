@@ -8,15 +8,14 @@ framework refuses to run it rather than pretending.
 from __future__ import annotations
 
 from .base import Claim, Experiment, Flag
-from . import body_scheme, muscle_sweep, pam_vrc, tracking
+from . import body_scheme, inverse_dynamics, muscle_sweep, pam_vrc, tracking
 
 EXPERIMENTS: tuple[Experiment, ...] = (
     muscle_sweep.EXPERIMENT,
     tracking.EXPERIMENT,
     pam_vrc.EXPERIMENT,
     body_scheme.EXPERIMENT,
-    Experiment("inverse_dynamics", "Polydoros et al.: PC-ESN inverse dynamics vs LWPR/LGP/SSGPR, adaptation to "
-                                   "payload changes", pending="not yet: issue 17"),
+    inverse_dynamics.EXPERIMENT,
     Experiment("ds_reaching", "Hersch et al.: GMM/GMR dynamical-system modulation, reaching success from new "
                               "start positions", pending="not yet: issue 18"),
 )

@@ -8,4 +8,5 @@ list(APPEND MYOCTL_CPP_TESTS
   cpp/core/test_online_regressor.cpp
   cpp/core/test_regressor_options.cpp
   cpp/core/test_rng.cpp
+  cpp/core/test_stream_evaluation.cpp
 )

@@ -1,22 +1,11 @@
 """Figures of the pam_vrc parts: Fig. 2 (step), Table I and Fig. 4 (study), Fig. 5 (control)."""
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
-from ...results import figure_backend
+from ...results import figure_backend, save_figure as _save
 from .claims import PAPER_TABLE_MIXED
 from .config import DATASETS, SELECTIONS, STATES, PamVrcConfig
-
-
-def _save(fig, out_dir: str, name: str) -> str:
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, name), dpi=120)
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
-    return name
 
 
 def _step(cfg, r, out_dir):

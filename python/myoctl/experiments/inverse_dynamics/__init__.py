@@ -1,0 +1,44 @@
+"""The inverse_dynamics method (Polydoros et al.): a PC-ESN (Hebbian PCA layer, reservoir, recursive
+Bayesian readout) learns a robot arm's inverse dynamics online from a stream, against local GPs (LGP), a
+windowed GP and SSGPR.
+
+The learners and the predict-then-learn loop are C++ (``myoctl._core.evaluate_stream`` over any registered
+``OnlineRegressor``); this package loads the stream, standardises it, fits the GP family's kernel by ML-II on
+the hyper part, scores and draws.
+
+What runs today (issue 17): the ``stream`` part on the real UR10 pick-and-place recording (the paper's Fig. 7,
+real robot), with the trivial predictors' lines. Not yet: LWPR, the simulated ``arm7_torque`` streams and
+Figs. 3-6, Table II on the repeated set, learned defaults.
+"""
+from __future__ import annotations
+
+from ..base import Experiment
+from .claims import CLAIMS
+from .config import (BASE, METHODS, PARTS, PRESETS, STREAMS, UR10, UR10_PREVIOUS_TORQUE, DataConfig,
+                     GPFamilyConfig, InverseDynamicsConfig, KernelFitConfig, ReservoirConfig, quick)
+from .figures import figures, summary
+from .run import run
+from .stream import LABELS, nmse_per_joint, running_nmse, score
+
+__all__ = ["EXPERIMENT", "InverseDynamicsConfig", "DataConfig", "KernelFitConfig", "ReservoirConfig",
+           "GPFamilyConfig", "PRESETS", "BASE", "UR10", "UR10_PREVIOUS_TORQUE", "METHODS", "PARTS", "STREAMS",
+           "LABELS", "CLAIMS", "quick", "run", "figures", "summary", "score", "nmse_per_joint", "running_nmse"]
+
+EXPERIMENT = Experiment(
+    name="inverse_dynamics",
+    reproduces="Polydoros et al.: PC-ESN inverse dynamics online vs LGP/SSGPR on the UR10 stream (LWPR and the "
+               "simulated streams: not yet)",
+    config_class=InverseDynamicsConfig,
+    presets=PRESETS,
+    default_preset="ur10",
+    run=run,
+    figures=figures,
+    quick=quick,
+    summary=summary,
+    headline_metric="methods.pcesn.nmse",
+    table_metrics=("methods.pcesn_no_feedback.nmse", "methods.local_gp_set.nmse", "methods.ssgpr.nmse",
+                   "reference.one_step_late.nmse", "timing.pcesn.update_ms.median"),
+    claims=CLAIMS,
+    reference_lines={"methods.pcesn.nmse": (("mean torque (still)", "reference.still.nmse"),
+                                            ("one sample late", "reference.one_step_late.nmse"))},
+)

@@ -1,0 +1,36 @@
+"""The paper's claims (Polydoros et al.) that the stream part can check, as data set beside ours by the report.
+
+Not yet checked (issue 17): LWPR (no implementation yet), the simulated streams (Figs. 3-6), Table II on the
+repeated set; the issue's own targets on the UR10 stream are reported beside these in the note and README.
+"""
+from __future__ import annotations
+
+from ..base import Claim
+
+_UR10_NOTE = ("nMSE per joint (MSE / variance of the evaluated targets) averaged over the 6 joints, every "
+              "sample of the stream predicted before it is learned, inputs and targets standardised on the "
+              "hyper part; LWPR not run (not implemented yet); the GP family's kernels by ML-II on the hyper "
+              "part, every other setting ours")
+_TIME_NOTE = ("our machine (2-core VM), the UR10 stream (the paper's Table II is on its repeated rhythmic set, "
+              "8,918 samples, on its own machine), median per sample, C++ loop")
+
+CLAIMS = (
+    Claim("ur10_pcesn_lowest", "Fig. 7: on the UR10 pick-and-place stream PC-ESN has the lowest error",
+          "lowest of PC-ESN, LWPR, LGP, SSGPR", "ranking.pcesn_rank", "<=", 1, where={"preset": "ur10"},
+          protocol=_UR10_NOTE + "; rank 1 = lowest nMSE of the methods run", unit="rank",
+          also=("methods.pcesn.nmse", "nMSE", 1)),
+    Claim("ur10_pcesn_lowest_fair", "Fig. 7, with every learner given the previous torque the PC-ESN feeds back",
+          "lowest of PC-ESN, LWPR, LGP, SSGPR", "ranking.pcesn_rank", "<=", 1,
+          where={"preset": "ur10_previous_torque"},
+          protocol=_UR10_NOTE + "; ours: the GP family also gets the previous sample's measured torques as inputs",
+          unit="rank", also=("methods.pcesn.nmse", "nMSE", 1)),
+    Claim("table2_pcesn_train", "Table II: PC-ESN training time per sample at 600 units", "30.38 ms",
+          "timing.pcesn.update_ms.median", "<=", 30.38, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
+    Claim("table2_pcesn_predict", "Table II: PC-ESN prediction time per sample at 600 units", "0.56 ms",
+          "timing.pcesn.predict_ms.median", "<=", 0.56, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
+    Claim("table2_lgp_train", "Table II: LGP training time per sample", "11.10 ms",
+          "timing.local_gp_set.update_ms.median", "<=", 11.10, where={"preset": "ur10"}, protocol=_TIME_NOTE,
+          unit="ms"),
+    Claim("table2_ssgpr_train", "Table II: SSGPR training time per sample", "0.36 ms",
+          "timing.ssgpr.update_ms.median", "<=", 0.36, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
+)

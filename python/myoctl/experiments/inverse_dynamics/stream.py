@@ -1,0 +1,177 @@
+"""The stream part: every method learns one inverse-dynamics stream online.
+
+The protocol (the paper's, §IV): inputs and targets are standardised on the
+hyper part; each sample is predicted, scored, then learned (C++
+``evaluate_stream``: the prediction at t is made before sample t is learned).
+nMSE per joint = MSE / variance of the evaluated targets, averaged over the
+joints; also over the last ``data.tail_fraction`` of the stream and over the
+stream rows that are not in the hyper part.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ... import datasets
+from ..._core import evaluate_stream, make_regressor
+from ...gp import SEKernel, fit_hyperparameters
+from .config import InverseDynamicsConfig
+
+# What each method is, for figures and the report.
+LABELS = {
+    "pcesn": "PC-ESN (PCA layer, torque feedback)",
+    "pcesn_no_feedback": "PC-ESN without feedback",
+    "esn": "ESN + Bayesian readout (no PCA layer)",
+    "local_gp_set": "LGP (local GPs)",
+    "incremental_gp": "windowed GP",
+    "ssgpr": "SSGPR",
+}
+
+
+def load(cfg: InverseDynamicsConfig) -> dict:
+    """The stream, its hyper part and which stream rows the hyper part holds."""
+    ur = datasets.load_ur10(cfg.data.path or None)
+    X, Y, HX, HY = ur.stream.inputs, ur.stream.targets, ur.hyper.inputs, ur.hyper.targets
+    if cfg.data.previous_torque_input:
+        X, HX = with_previous_targets(X, Y, HX, HY)
+    n = cfg.data.max_samples or len(X)
+    return {"name": "ur10", "X": X[:n], "Y": Y[:n], "hyper_X": HX, "hyper_Y": HY, "in_hyper": ur.in_hyper[:n],
+            "source": ur.stream.source, "target_names": ur.stream.target_names}
+
+
+def with_previous_targets(X, Y, HX, HY):
+    """Inputs with the previous sample's measured targets appended (the first sample gets its own). The hyper
+    rows are rows of the stream, so each gets the targets of the stream row before the one it copies."""
+    prev = np.vstack([Y[:1], Y[:-1]])
+    index = {}
+    for t, row in enumerate(np.hstack([X, Y])):
+        index.setdefault(row.tobytes(), t)
+    at = np.array([index.get(row.tobytes(), -1) for row in np.hstack([HX, HY])])
+    if (at < 0).any():
+        raise ValueError(f"data.previous_torque_input: {int((at < 0).sum())} hyper rows are not rows of the stream, "
+                         "so they have no previous sample")
+    return np.hstack([X, prev]), np.hstack([HX, prev[at]])
+
+
+def standardiser(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Mean and std of the columns of A (a constant column keeps unit scale)."""
+    mu, sd = A.mean(axis=0), A.std(axis=0)
+    return mu, np.where(sd > 0, sd, 1.0)
+
+
+def fit_kernel(cfg: InverseDynamicsConfig, HX: np.ndarray, HY: np.ndarray, seed: int):
+    """ML-II on the first ``kernel.points`` distinct hyper rows (standardised); the fitted kernel and seconds."""
+    k = cfg.kernel
+    _, first = np.unique(HX, axis=0, return_index=True)
+    rows = np.sort(first)[: k.points]
+    D = HX.shape[1]
+    t0 = time.perf_counter()
+    fit = fit_hyperparameters(np.asfortranarray(HX[rows]), np.asfortranarray(HY[rows]),
+                              SEKernel(np.full(D, k.initial_lengthscale), 1.0, 0.1), restarts=k.restarts, seed=seed,
+                              lower=np.r_[np.full(D, k.min_lengthscale), 1e-3, 1e-4], upper=1e3,
+                              max_evaluations=k.max_evaluations)
+    return fit.kernel, time.perf_counter() - t0, len(rows)
+
+
+def make_method(name: str, cfg: InverseDynamicsConfig, n_in: int, n_out: int, kernel, seed: int):
+    r, g = cfg.reservoir, cfg.gp
+    if name in ("pcesn", "pcesn_no_feedback", "esn"):
+        options = dict(n_units=r.n_units, forgetting=r.forgetting, seed=seed,
+                       feedback_scale=0.0 if name == "pcesn_no_feedback" else r.feedback_scale)
+        if name != "esn":
+            options["n_components"] = min(r.n_components, n_in)
+        return make_regressor("esn" if name == "esn" else "pcesn", n_in, n_out, **options)
+    k = dict(lengthscales=[float(v) for v in kernel.lengthscales], signal_var=float(kernel.signal_var),
+             noise_var=float(kernel.noise_var))
+    if name == "local_gp_set":
+        return make_regressor(name, n_in, n_out, max_models=g.local_max_models, max_points_per_model=g.local_points,
+                              min_closeness=g.local_min_closeness, **k)
+    if name == "incremental_gp":
+        return make_regressor(name, n_in, n_out, max_points=g.window_points, **k)
+    return make_regressor("ssgpr", n_in, n_out, n_features=g.ssgpr_features, seed=seed, **k)
+
+
+def nmse_per_joint(P: np.ndarray, T: np.ndarray) -> np.ndarray:
+    """MSE / variance of the evaluated targets, per column."""
+    var = T.var(axis=0)
+    return ((P - T) ** 2).mean(axis=0) / np.where(var > 0, var, 1.0)
+
+
+def score(P: np.ndarray, T: np.ndarray, unseen: np.ndarray, tail_fraction: float) -> dict:
+    """The stream's scores of predictions P of targets T (original units)."""
+    n = len(T)
+    tail = slice(int(round((1.0 - tail_fraction) * n)), n)
+    per_joint = nmse_per_joint(P, T)
+    out = {"nmse": float(per_joint.mean()), "nmse_per_joint": per_joint.tolist(),
+           "nmse_last": float(nmse_per_joint(P[tail], T[tail]).mean()),
+           "nmse_unseen": float(nmse_per_joint(P[unseen], T[unseen]).mean()) if unseen.any() else float("nan"),
+           # the largest prediction against the target's range (max - min) on the stream, any joint
+           "max_range_ratio": float(np.max(np.abs(P) / np.ptp(T, axis=0)))}
+    return out
+
+
+def running_nmse(P: np.ndarray, T: np.ndarray, window: int) -> tuple[np.ndarray, np.ndarray]:
+    """nMSE over consecutive windows (normaliser: the whole stream's target variance per joint, so that
+    windows are comparable); the window ends (sample index) and the values."""
+    var = T.var(axis=0)
+    var = np.where(var > 0, var, 1.0)
+    ends = np.arange(window, len(T) + 1, window)
+    vals = np.array([float((((P[e - window:e] - T[e - window:e]) ** 2).mean(axis=0) / var).mean()) for e in ends])
+    return ends, vals
+
+
+def _times_ms(seconds: np.ndarray) -> dict:
+    if len(seconds) == 0:
+        return {}
+    ms = 1e3 * np.asarray(seconds)
+    return {"median": float(np.median(ms)), "p99_9": float(np.quantile(ms, 0.999)), "max": float(ms.max()),
+            "mean": float(ms.mean())}
+
+
+def run_stream(cfg: InverseDynamicsConfig, seed: int) -> dict:
+    s = load(cfg)
+    X, Y = s["X"], s["Y"]
+    mu, sd = standardiser(s["hyper_X"])
+    ymu, ysd = standardiser(s["hyper_Y"])
+    Xs, Ys = (X - mu) / sd, (Y - ymu) / ysd
+    unseen = ~s["in_hyper"]
+    metrics: dict = {"stream": {"name": s["name"], "source": s["source"], "samples": len(X),
+                                "unseen_samples": int(unseen.sum())}}
+    timing: dict = {}
+    traces: dict = {"running": {}, "joint0": {"target": Y[:, 0]}}
+
+    kernel = None
+    if any(m not in ("pcesn", "pcesn_no_feedback", "esn") for m in cfg.methods):
+        kernel, fit_s, n_fit = fit_kernel(cfg, (s["hyper_X"] - mu) / sd, (s["hyper_Y"] - ymu) / ysd, seed)
+        metrics["kernel"] = {"lengthscales": kernel.lengthscales.tolist(), "signal_var": float(kernel.signal_var),
+                             "noise_var": float(kernel.noise_var), "points": n_fit}
+        timing["kernel_fit_s"] = fit_s
+
+    # Reference lines a trivial predictor reaches: the hyper part's mean torque, and the measured torque of
+    # the previous sample (one sample late).
+    references = {"still": np.broadcast_to(ymu, Y.shape), "one_step_late": np.vstack([Y[:1], Y[:-1]])}
+    metrics["reference"] = {k: score(P, Y, unseen, cfg.data.tail_fraction) for k, P in references.items()}
+    for k, P in references.items():
+        traces["running"][f"reference_{k}"] = running_nmse(P, Y, cfg.data.running_window)
+
+    metrics["methods"] = {}
+    for name in cfg.methods:
+        model = make_method(name, cfg, X.shape[1], Y.shape[1], kernel, seed)
+        t0 = time.perf_counter()
+        e = evaluate_stream(model, Xs, Ys)
+        wall = time.perf_counter() - t0
+        P = e["predictions"] * ysd + ymu
+        metrics["methods"][name] = score(P, Y, unseen, cfg.data.tail_fraction)
+        timing[name] = {"update_ms": _times_ms(e["update_seconds"]), "predict_ms": _times_ms(e["predict_seconds"]),
+                        "wall_s": wall}
+        traces["running"][name] = running_nmse(P, Y, cfg.data.running_window)
+        traces["joint0"][name] = P[:, 0]
+
+    ranked = sorted(cfg.methods, key=lambda m: metrics["methods"][m]["nmse"])
+    metrics["ranking"] = {"best": ranked[0], "best_nmse": metrics["methods"][ranked[0]]["nmse"],
+                          "order": ranked,
+                          "max_range_ratio": max(metrics["methods"][m]["max_range_ratio"] for m in cfg.methods)}
+    if "pcesn" in cfg.methods:
+        metrics["ranking"]["pcesn_rank"] = ranked.index("pcesn") + 1
+    return {"metrics": metrics, "timing": timing, "traces": traces}

@@ -1,0 +1,145 @@
+"""The inverse_dynamics experiment: the C++ predict-then-learn loop, the scores against numpy, the stream
+part on a small file written in the UR10 layout (CI has no real recordings), and its config.
+
+The paper-level numbers (the UR10 stream over 10 seeds) are measured by `myoctl run inverse_dynamics` itself
+(docs/results/inverse_dynamics) and reported in the README, not asserted here.
+"""
+import numpy as np
+import pytest
+import scipy.io
+
+from myoctl import experiments
+from myoctl._core import evaluate_stream, make_regressor, registered_regressors
+from myoctl.config import ConfigError, with_overrides
+from myoctl.experiments import inverse_dynamics as ID
+from myoctl.experiments.inverse_dynamics import stream as S
+
+SMALL = {"pcesn": dict(n_units=30, n_components=3), "esn": dict(n_units=30), "local_gp_set": {},
+         "incremental_gp": dict(max_points=50), "ssgpr": dict(n_features=20), "bayesian_linear_regression": {}}
+
+
+def _stream(T=120, seed=0):
+    rng = np.random.default_rng(seed)
+    t = np.arange(T)[:, None] * 0.05
+    X = np.hstack([np.sin(t * [1.0, 1.7, 0.6]), rng.normal(size=(T, 1))])
+    Y = np.hstack([X[:, :1] * X[:, 1:2], np.tanh(X[:, 2:3] + X[:, 3:4])])
+    return X, Y
+
+
+@pytest.mark.parametrize("name", sorted(registered_regressors()))
+def test_evaluate_stream_equals_the_python_predict_then_update_loop(name):
+    X, Y = _stream()
+    a = make_regressor(name, 4, 2, **SMALL.get(name, {}))
+    b = make_regressor(name, 4, 2, **SMALL.get(name, {}))
+    e = evaluate_stream(a, X, Y, with_variance=True)
+    assert e["predictions"].shape == (120, 2) and e["update_seconds"].shape == (120,)
+    for t in range(len(X)):
+        mean, var = b.predict(X[t])
+        np.testing.assert_array_equal(e["predictions"][t], mean)
+        assert e["variances"][t] == var
+        b.update(X[t], Y[t])
+    assert (e["predict_seconds"] >= 0).all() and (e["update_seconds"] >= 0).all()
+
+
+def test_evaluate_stream_predict_only_and_bad_arguments():
+    X, Y = _stream()
+    m = make_regressor("local_gp_set", 4, 2)
+    evaluate_stream(m, X[:60], Y[:60])
+    test = evaluate_stream(m, X[60:], learn=False)
+    assert test["update_seconds"].size == 0 and test["variances"].size == 0
+    np.testing.assert_allclose(test["predictions"], evaluate_stream(m, X[60:], learn=False)["predictions"])
+    with pytest.raises(ValueError, match="Y"):
+        evaluate_stream(m, X)  # learning needs targets
+    with pytest.raises(ValueError, match="X"):
+        evaluate_stream(m, X[:, :3], Y)
+    bad = Y.copy()
+    bad[7, 1] = np.nan
+    with pytest.raises(ValueError, match="Y"):
+        evaluate_stream(m, X, bad)
+
+
+def test_scores_against_numpy():
+    rng = np.random.default_rng(2)
+    T = rng.normal(size=(200, 3)) * [1.0, 5.0, 0.1]
+    P = T + rng.normal(size=T.shape) * [0.5, 1.0, 0.1]
+    unseen = rng.random(200) < 0.7
+    s = S.score(P, T, unseen, 0.2)
+    want = [np.mean((P[:, j] - T[:, j]) ** 2) / np.var(T[:, j]) for j in range(3)]
+    np.testing.assert_allclose(s["nmse_per_joint"], want)
+    assert s["nmse"] == pytest.approx(np.mean(want))
+    last = [np.mean((P[160:, j] - T[160:, j]) ** 2) / np.var(T[160:, j]) for j in range(3)]
+    assert s["nmse_last"] == pytest.approx(np.mean(last))
+    u = [np.mean((P[unseen, j] - T[unseen, j]) ** 2) / np.var(T[unseen, j]) for j in range(3)]
+    assert s["nmse_unseen"] == pytest.approx(np.mean(u))
+    assert s["max_range_ratio"] == pytest.approx(np.max(np.abs(P) / (T.max(0) - T.min(0))))
+    ends, vals = S.running_nmse(P, T, 50)
+    assert list(ends) == [50, 100, 150, 200]
+    assert vals[1] == pytest.approx(np.mean(np.mean((P[50:100] - T[50:100]) ** 2, 0) / np.var(T, 0)))
+
+
+def write_ur10(path, T=600, seed=0):
+    """A UR10-layout file whose torques are a smooth function of q, q̇, q̈ plus noise; the hyper part is
+    stream rows drawn with repetition, as in the real file."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(T)[:, None] / 125.0
+    q = np.sin(2 * np.pi * 0.3 * t * (1 + np.arange(6) / 5) + np.arange(6))
+    qd = np.gradient(q, axis=0) * 125.0
+    qdd = np.gradient(qd, axis=0) * 125.0
+    tau = 3 * np.sin(q) + 0.5 * qd + 0.05 * qdd + 0.01 * rng.normal(size=(T, 6))
+    stream = np.hstack([q, qd, qdd, tau])
+    hyper = stream[rng.integers(0, T, 250)]
+    scipy.io.savemat(path / "URpickNplace.mat", {"urPicknPlace": stream, "urPicknPlaceHyper": hyper})
+    return stream, hyper
+
+
+def _small(tmp_path, **over):
+    write_ur10(tmp_path)
+    return with_overrides(ID.quick(ID.UR10), {"data.path": str(tmp_path), "data.max_samples": 0,
+                                              "data.running_window": 50, "kernel.points": 80, **over})
+
+
+def test_stream_part_learns_and_reports_every_method_and_the_references(tmp_path):
+    cfg = _small(tmp_path)
+    r = ID.run(cfg, seed=3)
+    m = r["metrics"]
+    assert m["stream"]["samples"] == 600 and 0 < m["stream"]["unseen_samples"] < 600
+    assert set(m["methods"]) == set(ID.METHODS)
+    # The previous torque is a good guess on a smooth stream; the hyper part's mean is not.
+    assert m["reference"]["one_step_late"]["nmse"] < 0.1 < m["reference"]["still"]["nmse"]
+    for name in ID.METHODS:
+        assert 0 <= m["methods"][name]["nmse"] < m["reference"]["still"]["nmse"], name
+        assert r["timing"][name]["update_ms"]["max"] >= r["timing"][name]["update_ms"]["median"] > 0
+    assert m["ranking"]["best_nmse"] == min(v["nmse"] for v in m["methods"].values())
+    assert m["ranking"]["order"][m["ranking"]["pcesn_rank"] - 1] == "pcesn"
+    assert len(m["kernel"]["lengthscales"]) == 18 and min(m["kernel"]["lengthscales"]) >= cfg.kernel.min_lengthscale
+    # Deterministic for a seed; another seed moves the reservoirs.
+    assert ID.run(cfg, seed=3)["metrics"] == m
+    assert ID.run(cfg, seed=4)["metrics"]["methods"]["pcesn"] != m["methods"]["pcesn"]
+    names = ID.figures(cfg, r, str(tmp_path))
+    assert all((tmp_path / n).stat().st_size > 0 for n in names)
+    assert "nMSE" in ID.summary(cfg, r)
+
+
+def test_previous_torque_inputs_come_from_the_row_before_in_the_stream(tmp_path):
+    stream, hyper = write_ur10(tmp_path)
+    X, Y = stream[:, :18], stream[:, 18:]
+    AX, AH = S.with_previous_targets(X, Y, hyper[:, :18], hyper[:, 18:])
+    np.testing.assert_array_equal(AX[5, 18:], Y[4])
+    np.testing.assert_array_equal(AX[0, 18:], Y[0])
+    for h, row in zip(AH, hyper):
+        t = int(np.flatnonzero((stream == row).all(1))[0])
+        np.testing.assert_array_equal(h[18:], Y[max(t - 1, 0)])
+    with pytest.raises(ValueError, match="not rows of the stream"):
+        S.with_previous_targets(X, Y, hyper[:, :18] + 1.0, hyper[:, 18:])
+    r = ID.run(_small(tmp_path, **{"data.previous_torque_input": True, "methods": ("local_gp_set",)}), seed=0)
+    assert len(r["metrics"]["kernel"]["lengthscales"]) == 24
+
+
+def test_config_and_registry(tmp_path):
+    e = experiments.get("inverse_dynamics")
+    assert e.available and e.preset("ur10") == ID.UR10 and e.preset("ur10_previous_torque").data.previous_torque_input
+    with pytest.raises(ConfigError, match="methods"):
+        with_overrides(ID.UR10, {"methods": ("pcesn", "lwpr")})
+    assert ID.UR10.reservoir.n_units == 600  # the paper's
+    only = ID.run(_small(tmp_path, methods=("esn",)), seed=0)
+    assert "kernel" not in only["metrics"] and "pcesn_rank" not in only["metrics"]["ranking"]  # no GP: no fit

@@ -14,6 +14,8 @@ _UR10_NOTE = ("nMSE per joint (MSE / variance of the evaluated targets) averaged
 _TIME_NOTE = ("our machine (2-core VM), the UR10 stream (the paper's Table II is on its repeated rhythmic set, "
               "8,918 samples, on its own machine), median per sample, C++ loop")
 
+_TARGET = "(not the paper's: issue 17's target)"
+
 CLAIMS = (
     Claim("ur10_pcesn_lowest", "Fig. 7: on the UR10 pick-and-place stream PC-ESN has the lowest error",
           "lowest of PC-ESN, LWPR, LGP, SSGPR", "ranking.pcesn_rank", "<=", 1, where={"preset": "ur10"},
@@ -33,4 +35,13 @@ CLAIMS = (
           unit="ms"),
     Claim("table2_ssgpr_train", "Table II: SSGPR training time per sample", "0.36 ms",
           "timing.ssgpr.update_ms.median", "<=", 0.36, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
+    Claim("target_pcesn", "myoctl target: PC-ESN on the UR10 stream at least as good as the best ESN peer",
+          _TARGET + " ≤ 0.40", "methods.pcesn.nmse", "<=", 0.40, where={"preset": "ur10"}, protocol=_UR10_NOTE,
+          unit="nMSE"),
+    Claim("target_best", "myoctl target: the best myoctl learner on the UR10 stream", _TARGET + " ≤ 0.30",
+          "ranking.best_nmse", "<=", 0.30, where={"preset": "ur10"}, protocol=_UR10_NOTE, unit="nMSE"),
+    Claim("target_bounded", "myoctl target: no learner ever predicts more than 10x the target's range",
+          _TARGET + " ≤ 10", "ranking.max_range_ratio", "<=", 10.0, where={"preset": "ur10"},
+          protocol="the largest |prediction| over the stream and the joints, over the joint's target range "
+                   "(max - min)", unit="x range"),
 )

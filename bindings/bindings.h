@@ -8,12 +8,16 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <type_traits>
+#include <typeinfo>
 #include <utility>
 #include <vector>
+
+#include "myoctl/core/online_regressor.h"
 
 #include "myoctl/vision/pose.h"
 
@@ -121,5 +125,26 @@ auto locked(R (T::*method)(A...) const) {
     return (self.*method)(std::forward<A>(args)...);
   };
 }
+
+// Python keyword arguments as registry options (make_regressor's **options):
+// bool, int (and anything with __index__, e.g. numpy integers), float, str and
+// a list of reals; anything else is a ValueError naming the option.
+RegressorOptions options_from_kwargs(const std::string& model, const py::kwargs& kwargs);
+
+// ---------------------------------------------------------------------------
+// A whole model to oneself, whatever lock its class is bound with.
+//
+// A call through the OnlineRegressor base that the concrete class does not
+// bind itself (update_sequence, evaluate_stream) must exclude every call of
+// that class. Most classes are bound through ObjectLock (above); the GP
+// family keeps a reader/writer lock of its own (gp.cpp), under which
+// predictions run in parallel without the GIL. Such a class registers how to
+// take its lock exclusively; run_exclusive() uses that, else ObjectLock with
+// the GIL kept (classes that keep the GIL for every call need no more).
+using ExclusiveRunner = void (*)(py::handle owner, const std::function<void()>& f);
+void register_exclusive_runner(const std::type_info& type, ExclusiveRunner run);
+// f() with `model` (the C++ object of the Python object `owner`) to itself.
+// f must not touch Python objects (the GIL may be released).
+void run_exclusive(py::handle owner, const OnlineRegressor& model, const std::function<void()>& f);
 
 }  // namespace myoctl::bindings

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <new>
 #include <optional>
+#include <typeindex>
 #include <unordered_map>
 
 #include "bindings.h"
@@ -69,11 +70,6 @@ void unlock_objects(const std::vector<std::shared_ptr<std::mutex>>& held) {
   for (auto it = held.rbegin(); it != held.rend(); ++it) (*it)->unlock();
 }
 
-namespace {
-
-// Python keyword arguments as registry options: bool, int (and anything with
-// __index__, e.g. numpy integers), float and str; anything else is a
-// ValueError naming the option.
 RegressorOptions options_from_kwargs(const std::string& model, const py::kwargs& kwargs) {
   RegressorOptions options;
   for (const auto& [key, value] : kwargs) {
@@ -112,7 +108,28 @@ RegressorOptions options_from_kwargs(const std::string& model, const py::kwargs&
   return options;
 }
 
+namespace {
+
+std::unordered_map<std::type_index, ExclusiveRunner>& exclusive_runners() {
+  static auto* runners = new std::unordered_map<std::type_index, ExclusiveRunner>();  // filled at import, GIL held
+  return *runners;
+}
+
 }  // namespace
+
+void register_exclusive_runner(const std::type_info& type, ExclusiveRunner run) {
+  exclusive_runners()[std::type_index(type)] = run;
+}
+
+void run_exclusive(py::handle owner, const OnlineRegressor& model, const std::function<void()>& f) {
+  const auto it = exclusive_runners().find(std::type_index(typeid(model)));
+  if (it != exclusive_runners().end()) {
+    it->second(owner, f);
+    return;
+  }
+  ObjectLock<Gil::kKeep> lock(model);
+  f();
+}
 
 void bind_core(py::module_& m) {
   // A file with the wrong content is a bad argument (ValueError); a file that
@@ -166,7 +183,13 @@ void bind_core(py::module_& m) {
       .def_property_readonly("name", &OnlineRegressor::name, "registry name")
       .def("update", locked<Gil::kKeep>(&OnlineRegressor::update), py::arg("x"), py::arg("y"),
            "Learn from one sample: x (n_inputs,), y (n_outputs,). NaN/Inf raise ValueError.")
-      .def("update_sequence", locked<Gil::kKeep>(&OnlineRegressor::update_sequence), py::arg("X"), py::arg("Y"),
+      .def(
+          "update_sequence",
+          [](py::object self, const MatrixRef& X, const MatrixRef& Y) {
+            OnlineRegressor& model = self.cast<OnlineRegressor&>();
+            run_exclusive(self, model, [&] { model.update_sequence(X, Y); });
+          },
+          py::arg("X"), py::arg("Y"),
            "Learn from the rows of X (T, n_inputs) and Y (T, n_outputs): every row is checked first; a row that "
            "fails while learned raises naming it (see each class for whether the earlier rows are undone).")
       .def("predict", locked<Gil::kKeep>(&OnlineRegressor::predict), py::arg("x"),
@@ -203,15 +226,18 @@ OnlineRegressor
         "Load any registered online regressor from a file written by its save(); returns the concrete class.");
   m.def(
       "evaluate_stream",
-      [](OnlineRegressor& model, const MatrixRef& X, std::optional<Matrix> Y, bool learn, bool with_variance) {
+      [](py::object self, const MatrixRef& X, std::optional<Matrix> Y, bool learn, bool with_variance) {
+        if (!py::isinstance<OnlineRegressor>(self)) {
+          throw py::type_error("evaluate_stream: model must be an OnlineRegressor (e.g. make_regressor(...)), got " +
+                               py::str(py::type::of(self).attr("__name__")).cast<std::string>());
+        }
+        OnlineRegressor& model = self.cast<OnlineRegressor&>();
         if (learn && !Y) throw_argument_error("Y", "targets are needed when learn is true");
         const Matrix none(0, model.n_outputs());
         StreamEvaluation e;
-        {
-          // Keeps the GIL: the reservoir classes keep it for every call instead of taking the lock.
-          ObjectLock<Gil::kKeep> lock(model);
+        run_exclusive(self, model, [&] {
           e = evaluate_stream(model, X, Y ? *Y : none, StreamEvaluationConfig{learn, with_variance});
-        }
+        });
         py::dict out;
         out["predictions"] = e.predictions;
         out["variances"] = e.variances;
@@ -244,8 +270,8 @@ dict
     ``predict_seconds`` (T,) and ``update_seconds`` (T,) or empty: the
     wall-clock time of each call.
 
-Every row is checked (shapes, NaN/Inf) before the first is used. Holds the
-model's lock and the GIL for the whole call.)");
+Every row is checked (shapes, NaN/Inf) before the first is used. Has the
+model to itself for the whole call (its class's lock, taken exclusively).)");
   m.def("registered_regressors", &registered_regressors, "Names of the registered online regressors, sorted.");
 }
 

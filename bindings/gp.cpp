@@ -30,6 +30,7 @@
 #include "myoctl/gp/kernel.h"
 #include "myoctl/gp/linear_kernel.h"
 #include "myoctl/gp/local_gp_set.h"
+#include "myoctl/gp/lwpr.h"
 #include "myoctl/gp/se_kernel.h"
 #include "myoctl/gp/ssgpr.h"
 #include "myoctl/gp/subset_selection.h"
@@ -700,6 +701,77 @@ its own workspace; updates (update) wait for them and run alone.)");
       .def("save", read_method(&SSGPR::save), "path"_a)
       .def_static("load", &SSGPR::load, "path"_a);
   def_predictions<SSGPR>(ssgpr);
+
+  py::class_<LWPR, OnlineRegressor> lwpr(m, "LWPR", R"(Locally weighted projection regression (Vijayakumar et al. 2005).
+
+Receptive fields with incremental PLS per output, distance-metric
+adaptation, pruning, bounded predictions (cpp/include/myoctl/gp/lwpr.h has
+the algorithm and what differs from the paper). Usually made by
+``make_regressor("lwpr", n_inputs, n_outputs, **options)``; the options are
+the keyword arguments here.
+
+Threading: safe from any number of Python threads; calls run one at a time
+without the GIL (a prediction uses the model's working buffers).)");
+  lwpr.def(py::init([](Index n_inputs, Index n_outputs, const py::kwargs& options) {
+             std::unique_ptr<OnlineRegressor> base = make_regressor(
+                 LWPR::kRegistryName, n_inputs, n_outputs, options_from_kwargs(LWPR::kRegistryName, options));
+             return std::unique_ptr<LWPR>(static_cast<LWPR*>(base.release()));
+           }),
+           "n_inputs"_a, "n_outputs"_a)
+      .def("update", write_method(&LWPR::update), "x"_a, "y"_a, "Learn one sample (x (n_inputs,), y (n_outputs,)).")
+      .def(
+          "predict",
+          [](py::object self, const VectorRef& x) {
+            LWPR& model = self.cast<LWPR&>();
+            return writing(self, [&] { return model.predict(x); });
+          },
+          "x"_a, kPredictDoc)
+      .def(
+          "predict_mean",
+          [](py::object self, const VectorRef& x) {
+            LWPR& model = self.cast<LWPR&>();
+            return writing(self, [&] { return model.predict_mean(x); });
+          },
+          "x"_a, kPredictMeanDoc)
+      .def(
+          "predict_batch",
+          [](py::object self, const MatrixRef& X, bool return_variance) {
+            LWPR& model = self.cast<LWPR&>();
+            check_shape("X", X, -1, model.n_inputs());
+            auto rows = writing(self, [&] {
+              Matrix mean(X.rows(), model.n_outputs());
+              Vector var(return_variance ? X.rows() : 0), m(model.n_outputs()), x(X.cols());
+              for (Index i = 0; i < X.rows(); ++i) {
+                x = X.row(i).transpose();
+                if (return_variance) {
+                  var[i] = model.predict_into(x, m);
+                } else {
+                  model.predict_mean_into(x, m);
+                }
+                mean.row(i) = m.transpose();
+              }
+              return std::make_pair(std::move(mean), std::move(var));
+            });
+            return batch_result(std::move(rows), return_variance);
+          },
+          "X"_a, "return_variance"_a = true, kPredictBatchDoc)
+      .def("n_receptive_fields", read_method(&LWPR::n_receptive_fields), "output"_a,
+           "Receptive fields of output `output`.")
+      .def("center", read_method(&LWPR::center), "output"_a, "k"_a, "(n_inputs,) centre of field k of `output`")
+      .def("distance_metric", read_method(&LWPR::distance_metric), "output"_a, "k"_a,
+           "(n_inputs, n_inputs) D = M^T M of field k of `output`")
+      .def("n_projections", read_method(&LWPR::n_projections), "output"_a, "k"_a, "PLS projections of field k")
+      .def("weight_sum", read_method(&LWPR::weight_sum), "output"_a, "k"_a, "W, the (forgotten) sum of weights")
+      .def_property_readonly("n_updates", read_method(&LWPR::n_updates))
+      .def("save", read_method(&LWPR::save), "path"_a)
+      .def_static("load", &LWPR::load, "path"_a);
+
+  // The base class's update_sequence and evaluate_stream take these models' own lock, exclusively.
+  const ExclusiveRunner exclusive = [](py::handle owner, const std::function<void()>& f) { writing(owner, f); };
+  register_exclusive_runner(typeid(IncrementalGP), exclusive);
+  register_exclusive_runner(typeid(LocalGPSet), exclusive);
+  register_exclusive_runner(typeid(SSGPR), exclusive);
+  register_exclusive_runner(typeid(LWPR), exclusive);
 }
 
 void bind_fitting(py::module_& m) {

@@ -3,7 +3,8 @@
 Kernels (``SEKernel`` with ARD, ``LinearKernel``) with gradients; the exact
 ``GaussianProcess``; the online models ``IncrementalGP`` (O(N²) block-inverse
 or Cholesky updates), ``LocalGPSet`` (Nguyen-Tuong local GPs) and ``SSGPR``
-(sparse-spectrum GP), which share the ``myoctl._core.OnlineRegressor``
+(sparse-spectrum GP), and the inverse_dynamics paper's baseline ``LWPR``
+(locally weighted projection regression, not a GP), which share the ``myoctl._core.OnlineRegressor``
 interface and registry; ``fit_hyperparameters`` (NLopt L-BFGS with restarts)
 and ``select_subset`` (random, equidistant, k-means).
 
@@ -20,6 +21,7 @@ from ._core.gp import (  # noqa: F401
     LinearKernel,
     LocalGPSet,
     LocalGPSetConfig,
+    LWPR,
     MinimizerConfig,
     SEKernel,
     SSGPR,
@@ -39,6 +41,7 @@ __all__ = [
     "LinearKernel",
     "LocalGPSet",
     "LocalGPSetConfig",
+    "LWPR",
     "MinimizerConfig",
     "SEKernel",
     "SSGPR",

@@ -421,6 +421,7 @@ FACTORIES = {
     gp.IncrementalGPView: [lambda: _fitted(gp.LocalGPSet(gp.SEKernel(np.full(2, 0.3)), max_models=4,
                                                          max_points_per_model=5), 30).model(0)],
     gp.SSGPR: [lambda: gp.SSGPR(10, gp.SEKernel(np.ones(2))), lambda: _fitted(gp.SSGPR(5, gp.SEKernel(np.ones(2))))],
+    gp.LWPR: [lambda: gp.LWPR(2, 1), lambda: _fitted(gp.LWPR(3, 2, init_d=4.0, max_receptive_fields=5), 30)],
     rs.BayesianLinearRegression: [lambda: rs.BayesianLinearRegression(3, 1),
                                   lambda: _fitted(rs.BayesianLinearRegression(2, 2, forgetting=0.99))],
     rs.EchoStateNetwork: [lambda: rs.EchoStateNetwork(2, 20), lambda: rs.EchoStateNetwork(1, 10, feedback=1)],

@@ -151,3 +151,46 @@ def test_per_input_lengthscales_reach_the_kernel_from_a_list_or_an_array(name):
         myoctl.make_regressor(name, 3, 1, lengthscales=["a", "b", "c"])
     with pytest.raises(ValueError, match="expected a list of 3 finite reals"):
         myoctl.make_regressor(name, 3, 1, lengthscales=[1, np.nan, 1])
+
+
+@pytest.mark.parametrize("name", ["incremental_gp", "local_gp_set", "ssgpr", "lwpr"])
+@pytest.mark.parametrize("writer", ["update_sequence", "evaluate_stream"])
+def test_batch_learning_has_the_model_to_itself_while_other_threads_predict(name, writer):
+    # The GP family and LWPR predict in parallel without the GIL under their own lock. update_sequence and
+    # evaluate_stream come from the OnlineRegressor base: they must take that lock too, exclusively, so every
+    # prediction sees the model before or after a whole batch, never half of one.
+    import sys
+    sys.path.insert(0, str(__import__("pathlib").Path(__file__).parent))
+    from threads_util import in_threads
+
+    rng = np.random.default_rng(7)
+    batches = [(rng.uniform(-1, 1, (150, 3)), rng.normal(size=(150, 2))) for _ in range(3)]
+    Xq = rng.uniform(-1, 1, (300, 3))
+
+    def make():
+        return myoctl.make_regressor(name, 3, 2, **({"max_points": 400} if name == "incremental_gp" else {}))
+
+    reference, states = make(), []
+    states.append(reference.predict_batch(Xq, return_variance=False))
+    for X, Y in batches:
+        reference.update_sequence(X, Y)
+        states.append(reference.predict_batch(Xq, return_variance=False))
+    model = make()
+
+    def learn(X, Y):
+        if writer == "update_sequence":
+            model.update_sequence(X, Y)
+        else:
+            _core.evaluate_stream(model, X, Y)
+
+    def work(i):
+        if i == 0:
+            for X, Y in batches:
+                learn(X, Y)
+            return None
+        return [model.predict_batch(Xq, return_variance=False) for _ in range(15)]
+
+    for seen in in_threads(4, work)[1:]:
+        for m in seen:
+            assert any(np.array_equal(m, s) for s in states)
+    np.testing.assert_array_equal(model.predict_batch(Xq, return_variance=False), states[-1])

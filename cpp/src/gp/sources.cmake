@@ -11,6 +11,7 @@ set(MYOCTL_GP_SOURCES
   src/gp/lbfgs.cpp
   src/gp/linear_kernel.cpp
   src/gp/local_gp_set.cpp
+  src/gp/lwpr.cpp
   src/gp/packed_triangle.cpp
   src/gp/ridge_kernel.cpp
   src/gp/se_kernel.cpp

@@ -15,6 +15,7 @@
 #include "myoctl/gp/gaussian_process.h"
 #include "myoctl/gp/incremental_gp.h"
 #include "myoctl/gp/local_gp_set.h"
+#include "myoctl/gp/lwpr.h"
 #include "myoctl/gp/se_kernel.h"
 #include "myoctl/gp/ssgpr.h"
 
@@ -114,6 +115,32 @@ TEST(GpNoAllocation, LocalGPSetAndSSGPRUpdateAndPredictDoNotAllocate) {
   });
   EXPECT_EQ(n, 0);
   EXPECT_TRUE(std::isfinite(sink));
+}
+
+TEST(GpNoAllocation, LWPRUpdateAndPredictDoNotAllocate) {
+  LwprConfig c;
+  c.n_inputs = kD;
+  c.n_outputs = kM;
+  c.init_d = 2.0;
+  c.max_receptive_fields = 30;
+  c.penalty = 1e-4;  // the metric step's penalty term too
+  LWPR m(c);
+  const Samples data(1500, 4);
+  for (int i = 0; i < 100; ++i) m.update(data.x[static_cast<std::size_t>(i)], data.y[static_cast<std::size_t>(i)]);
+  Vector mean(kM);
+  double sink = 0;
+  const long n = allocations([&] {
+    // Fields are created, adapted, pruned and the bound reached inside the counted loop.
+    for (int i = 100; i < 1500; ++i) {
+      m.update(data.x[static_cast<std::size_t>(i)], data.y[static_cast<std::size_t>(i)]);
+      sink += m.predict_into(data.x[static_cast<std::size_t>(i - 1)], mean);
+      m.predict_mean_into(data.x[static_cast<std::size_t>(i)], mean);
+      sink += mean[0];
+    }
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_EQ(m.n_receptive_fields(0), 30);
 }
 
 TEST(GpNoAllocation, ExactGPPredictionsWithGradientsDoNotAllocate) {

@@ -10,6 +10,7 @@ list(APPEND MYOCTL_CPP_TESTS
   cpp/gp/test_linear_kernel.cpp
   cpp/gp/test_ridge_kernel.cpp
   cpp/gp/test_local_gp_set.cpp
+  cpp/gp/test_lwpr.cpp
   cpp/gp/test_packed_triangle.cpp
   cpp/gp/test_predict_mean.cpp
   cpp/gp/test_se_kernel.cpp

@@ -15,6 +15,7 @@
 #include "myoctl/gp/incremental_gp.h"
 #include "myoctl/gp/linear_kernel.h"
 #include "myoctl/gp/local_gp_set.h"
+#include "myoctl/gp/lwpr.h"
 #include "myoctl/gp/ridge_kernel.h"
 #include "myoctl/gp/se_kernel.h"
 #include "myoctl/gp/ssgpr.h"
@@ -143,6 +144,18 @@ std::vector<ArchivedClass> make_list() {
                     m.save(path);
                   },
                   [](const std::string& path) { use(*gp::SSGPR::load(path)); }});
+  list.push_back({"LWPR",
+                  [](const std::string& path) {
+                    gp::LwprConfig c;
+                    c.n_inputs = kD;
+                    c.n_outputs = 2;
+                    c.init_d = 4.0;
+                    c.max_receptive_fields = 2;
+                    gp::LWPR m(c);
+                    train(m, 4);
+                    m.save(path);
+                  },
+                  [](const std::string& path) { use(*gp::LWPR::load(path)); }});
   list.push_back(gaussian_process("se", [] { return std::make_unique<gp::SEKernel>(se_kernel()); }));
   list.push_back(gaussian_process("linear", [] { return std::make_unique<gp::LinearKernel>(0.7, 1e-2); }));
   list.push_back(gaussian_process(

@@ -112,6 +112,9 @@ def test_stream_part_learns_and_reports_every_method_and_the_references(tmp_path
     assert m["ranking"]["best_nmse"] == min(v["nmse"] for v in m["methods"].values())
     assert m["ranking"]["order"][m["ranking"]["pcesn_rank"] - 1] == "pcesn"
     assert len(m["kernel"]["lengthscales"]) == 18 and min(m["kernel"]["lengthscales"]) >= cfg.kernel.min_lengthscale
+    v = m["lwpr_validation"]  # LWPR's initial metric: the grid's best on the hyper part
+    assert v["hyper_nmse"][f"{v['init_d']:g}"] == min(v["hyper_nmse"].values())
+    assert set(v["hyper_nmse"]) == {f"{d:g}" for d in cfg.lwpr.init_d_grid}
     # Deterministic for a seed; another seed moves the reservoirs.
     assert ID.run(cfg, seed=3)["metrics"] == m
     assert ID.run(cfg, seed=4)["metrics"]["methods"]["pcesn"] != m["methods"]["pcesn"]
@@ -139,7 +142,8 @@ def test_config_and_registry(tmp_path):
     e = experiments.get("inverse_dynamics")
     assert e.available and e.preset("ur10") == ID.UR10 and e.preset("ur10_previous_torque").data.previous_torque_input
     with pytest.raises(ConfigError, match="methods"):
-        with_overrides(ID.UR10, {"methods": ("pcesn", "lwpr")})
+        with_overrides(ID.UR10, {"methods": ("pcesn", "gpr")})
     assert ID.UR10.reservoir.n_units == 600  # the paper's
     only = ID.run(_small(tmp_path, methods=("esn",)), seed=0)
     assert "kernel" not in only["metrics"] and "pcesn_rank" not in only["metrics"]["ranking"]  # no GP: no fit
+    assert "lwpr_validation" not in only["metrics"]

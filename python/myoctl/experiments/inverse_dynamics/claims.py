@@ -1,7 +1,7 @@
 """The paper's claims (Polydoros et al.) that the stream part can check, as data set beside ours by the report.
 
-Not yet checked (issue 17): LWPR (no implementation yet), the simulated streams (Figs. 3-6), Table II on the
-repeated set; the issue's own targets on the UR10 stream are reported beside these in the note and README.
+Not yet checked (issue 17): the simulated streams (Figs. 3-6) and Table II on the repeated set. The issue's own
+targets on the UR10 stream are claims too, labelled as not the paper's.
 """
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ from ..base import Claim
 
 _UR10_NOTE = ("nMSE per joint (MSE / variance of the evaluated targets) averaged over the 6 joints, every "
               "sample of the stream predicted before it is learned, inputs and targets standardised on the "
-              "hyper part; LWPR not run (not implemented yet); the GP family's kernels by ML-II on the hyper "
-              "part, every other setting ours")
+              "hyper part; LWPR is myoctl's C++ implementation (its initial metric chosen on the hyper part), not "
+              "the paper's library; the GP family's kernels by ML-II on the hyper part, every other setting ours")
 _TIME_NOTE = ("our machine (2-core VM), the UR10 stream (the paper's Table II is on its repeated rhythmic set, "
               "8,918 samples, on its own machine), median per sample, C++ loop")
 
@@ -33,6 +33,8 @@ CLAIMS = (
     Claim("table2_lgp_train", "Table II: LGP training time per sample", "11.10 ms",
           "timing.local_gp_set.update_ms.median", "<=", 11.10, where={"preset": "ur10"}, protocol=_TIME_NOTE,
           unit="ms"),
+    Claim("table2_lwpr_train", "Table II: LWPR training time per sample", "5.73 ms",
+          "timing.lwpr.update_ms.median", "<=", 5.73, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
     Claim("table2_ssgpr_train", "Table II: SSGPR training time per sample", "0.36 ms",
           "timing.ssgpr.update_ms.median", "<=", 0.36, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
     Claim("target_pcesn", "myoctl target: PC-ESN on the UR10 stream at least as good as the best ESN peer",

@@ -15,8 +15,7 @@ from ...config import Config, setting, with_overrides
 PARTS = ("stream",)
 STREAMS = ("ur10",)
 # The learners the stream part can run: registry model and what sets it apart.
-METHODS = ("pcesn", "pcesn_no_feedback", "esn", "local_gp_set", "incremental_gp", "ssgpr")
-RESERVOIR_METHODS = ("pcesn", "pcesn_no_feedback", "esn")
+METHODS = ("pcesn", "pcesn_no_feedback", "esn", "local_gp_set", "incremental_gp", "ssgpr", "lwpr")
 
 
 @dataclass(frozen=True)
@@ -82,6 +81,20 @@ class GPFamilyConfig(Config):
 
 
 @dataclass(frozen=True)
+class LwprSettings(Config):
+    """LWPR (myoctl.gp.LWPR, the paper's first baseline): its initial metric is chosen on the hyper part."""
+
+    init_d_grid: tuple[float, ...] = setting((0.05, 0.1, 0.2, 0.5, 1.0, 2.0), unit="1 / standardised input units²",
+                                             range="(0, 1000]",
+                                             doc="candidate initial distance metrics D = d I; the one with the "
+                                                 "lowest online nMSE over the hyper part's distinct rows (predict, "
+                                                 "then learn, in the file's shuffled order) is used on the stream")
+    learning_rate: float = setting(1.0, range="[0, 100]", doc="rate of the distance-metric step (0: fixed metrics)")
+    max_receptive_fields: int = setting(300, unit="fields per output", range="[1, 100000]",
+                                        doc="bound on the receptive fields of each output (memory and time)")
+
+
+@dataclass(frozen=True)
 class InverseDynamicsConfig(Config):
     """One run: every method over one stream, predict, score, then update."""
 
@@ -92,6 +105,7 @@ class InverseDynamicsConfig(Config):
     kernel: KernelFitConfig = field(default_factory=KernelFitConfig)
     reservoir: ReservoirConfig = field(default_factory=ReservoirConfig)
     gp: GPFamilyConfig = field(default_factory=GPFamilyConfig)
+    lwpr: LwprSettings = field(default_factory=LwprSettings)
 
 
 BASE = InverseDynamicsConfig()
@@ -104,4 +118,5 @@ def quick(cfg: InverseDynamicsConfig) -> InverseDynamicsConfig:
     """A short run: 1,500 samples, small learners, a small kernel fit."""
     return with_overrides(cfg, {"data.max_samples": 1500, "data.running_window": 100, "kernel.points": 150,
                                 "kernel.max_evaluations": 40, "reservoir.n_units": 100, "gp.local_points": 100,
-                                "gp.window_points": 200, "gp.ssgpr_features": 50})
+                                "gp.window_points": 200, "gp.ssgpr_features": 50, "lwpr.init_d_grid": (0.05, 0.2),
+                                "lwpr.max_receptive_fields": 50})

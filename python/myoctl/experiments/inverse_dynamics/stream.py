@@ -26,7 +26,10 @@ LABELS = {
     "local_gp_set": "LGP (local GPs)",
     "incremental_gp": "windowed GP",
     "ssgpr": "SSGPR",
+    "lwpr": "LWPR (myoctl's C++)",
 }
+RESERVOIRS = ("pcesn", "pcesn_no_feedback", "esn")
+KERNEL_METHODS = ("local_gp_set", "incremental_gp", "ssgpr")
 
 
 def load(cfg: InverseDynamicsConfig) -> dict:
@@ -63,8 +66,7 @@ def standardiser(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def fit_kernel(cfg: InverseDynamicsConfig, HX: np.ndarray, HY: np.ndarray, seed: int):
     """ML-II on the first ``kernel.points`` distinct hyper rows (standardised); the fitted kernel and seconds."""
     k = cfg.kernel
-    _, first = np.unique(HX, axis=0, return_index=True)
-    rows = np.sort(first)[: k.points]
+    rows = distinct_rows(HX, k.points)
     D = HX.shape[1]
     t0 = time.perf_counter()
     fit = fit_hyperparameters(np.asfortranarray(HX[rows]), np.asfortranarray(HY[rows]),
@@ -74,9 +76,36 @@ def fit_kernel(cfg: InverseDynamicsConfig, HX: np.ndarray, HY: np.ndarray, seed:
     return fit.kernel, time.perf_counter() - t0, len(rows)
 
 
-def make_method(name: str, cfg: InverseDynamicsConfig, n_in: int, n_out: int, kernel, seed: int):
+def distinct_rows(HX: np.ndarray, n: int) -> np.ndarray:
+    """Indices of the first n distinct rows of HX, in the file's order."""
+    _, first = np.unique(HX, axis=0, return_index=True)
+    return np.sort(first)[:n]
+
+
+def lwpr(cfg: InverseDynamicsConfig, n_in: int, n_out: int, init_d: float):
+    return make_regressor("lwpr", n_in, n_out, init_d=init_d, learning_rate=cfg.lwpr.learning_rate,
+                          max_receptive_fields=cfg.lwpr.max_receptive_fields)
+
+
+def choose_lwpr_init_d(cfg: InverseDynamicsConfig, HX: np.ndarray, HY: np.ndarray) -> tuple[float, dict, float]:
+    """The initial metric of cfg.lwpr.init_d_grid with the lowest online nMSE over the hyper part's distinct
+    rows (standardised); the grid's scores and the seconds it took."""
+    rows = distinct_rows(HX, len(HX))
+    t0 = time.perf_counter()
+    scores = {}
+    for d in cfg.lwpr.init_d_grid:
+        P = evaluate_stream(lwpr(cfg, HX.shape[1], HY.shape[1], d), HX[rows], HY[rows])["predictions"]
+        scores[f"{d:g}"] = float(nmse_per_joint(P, HY[rows]).mean())
+    best = min(cfg.lwpr.init_d_grid, key=lambda d: scores[f"{d:g}"])
+    return best, scores, time.perf_counter() - t0
+
+
+def make_method(name: str, cfg: InverseDynamicsConfig, n_in: int, n_out: int, kernel, seed: int,
+                lwpr_init_d: float = 1.0):
     r, g = cfg.reservoir, cfg.gp
-    if name in ("pcesn", "pcesn_no_feedback", "esn"):
+    if name == "lwpr":
+        return lwpr(cfg, n_in, n_out, lwpr_init_d)
+    if name in RESERVOIRS:
         options = dict(n_units=r.n_units, forgetting=r.forgetting, seed=seed,
                        feedback_scale=0.0 if name == "pcesn_no_feedback" else r.feedback_scale)
         if name != "esn":
@@ -141,12 +170,18 @@ def run_stream(cfg: InverseDynamicsConfig, seed: int) -> dict:
     timing: dict = {}
     traces: dict = {"running": {}, "joint0": {"target": Y[:, 0]}}
 
+    HXs, HYs = (s["hyper_X"] - mu) / sd, (s["hyper_Y"] - ymu) / ysd
     kernel = None
-    if any(m not in ("pcesn", "pcesn_no_feedback", "esn") for m in cfg.methods):
-        kernel, fit_s, n_fit = fit_kernel(cfg, (s["hyper_X"] - mu) / sd, (s["hyper_Y"] - ymu) / ysd, seed)
+    if any(m in KERNEL_METHODS for m in cfg.methods):
+        kernel, fit_s, n_fit = fit_kernel(cfg, HXs, HYs, seed)
         metrics["kernel"] = {"lengthscales": kernel.lengthscales.tolist(), "signal_var": float(kernel.signal_var),
                              "noise_var": float(kernel.noise_var), "points": n_fit}
         timing["kernel_fit_s"] = fit_s
+    lwpr_init_d = 1.0
+    if "lwpr" in cfg.methods:
+        lwpr_init_d, scores, search_s = choose_lwpr_init_d(cfg, HXs, HYs)
+        metrics["lwpr_validation"] = {"init_d": lwpr_init_d, "hyper_nmse": scores}
+        timing["lwpr_validation_s"] = search_s
 
     # Reference lines a trivial predictor reaches: the hyper part's mean torque, and the measured torque of
     # the previous sample (one sample late).
@@ -157,7 +192,7 @@ def run_stream(cfg: InverseDynamicsConfig, seed: int) -> dict:
 
     metrics["methods"] = {}
     for name in cfg.methods:
-        model = make_method(name, cfg, X.shape[1], Y.shape[1], kernel, seed)
+        model = make_method(name, cfg, X.shape[1], Y.shape[1], kernel, seed, lwpr_init_d)
         t0 = time.perf_counter()
         e = evaluate_stream(model, Xs, Ys)
         wall = time.perf_counter() - t0

@@ -5,14 +5,15 @@ package re-exports them by area (``myoctl.sim``, ...) and orchestrates
 experiments (``myoctl.experiments``) and the ``myoctl`` command. The online
 learners share one interface and a registry by name: ``make_regressor(name,
 n_inputs, n_outputs, **options)``, ``load_regressor(path)``,
-``registered_regressors()``.
+``registered_regressors()``; ``evaluate_stream(model, X, Y)`` runs the
+predict-then-learn loop over a stream in C++.
 """
 from __future__ import annotations
 
 import os as _os
 
 from . import _core
-from ._core import StateError, load_regressor, make_regressor, registered_regressors
+from ._core import StateError, evaluate_stream, load_regressor, make_regressor, registered_regressors
 
 __version__: str = _core.version()
 
@@ -42,5 +43,6 @@ __all__ = [
     "make_regressor",
     "load_regressor",
     "registered_regressors",
+    "evaluate_stream",
     "StateError",
 ]

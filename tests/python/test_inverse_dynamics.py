@@ -9,7 +9,7 @@ import pytest
 import scipy.io
 
 from myoctl import experiments
-from myoctl._core import evaluate_stream, make_regressor, registered_regressors
+from myoctl import evaluate_stream, make_regressor, registered_regressors
 from myoctl.config import ConfigError, with_overrides
 from myoctl.experiments import inverse_dynamics as ID
 from myoctl.experiments.inverse_dynamics import stream as S
@@ -147,3 +147,54 @@ def test_config_and_registry(tmp_path):
     only = ID.run(_small(tmp_path, methods=("esn",)), seed=0)
     assert "kernel" not in only["metrics"] and "pcesn_rank" not in only["metrics"]["ranking"]  # no GP: no fit
     assert "lwpr_validation" not in only["metrics"]
+
+
+def test_simulated_streams_are_consistent_recordings():
+    from myoctl.experiments.inverse_dynamics import sim_streams as SS
+
+    cfg = SS.SimStreamConfig(train_samples=400, test_samples=150)
+    for kind in SS.KINDS:
+        rec = SS.record(cfg, kind, seed=1)
+        (X, Y), (TX, TY) = rec["train"], rec["test"]
+        assert X.shape == (400, 21) and Y.shape == (400, 7) and TX.shape == (150, 21), kind
+        assert np.all(np.abs(Y) <= rec["torque_limits"] * 1.1), kind  # the motors' limits, plus the noise
+        assert rec["sample_s"] == pytest.approx(0.008)
+        # q̇ is the derivative of q (within the noise): the rows are one trajectory in time order.
+        dq = np.diff(X[:, :7], axis=0) / rec["sample_s"]
+        assert np.corrcoef(dq[:, 1], X[1:, 8])[0, 1] > 0.95, kind
+    again = SS.record(cfg, "random", seed=1)
+    np.testing.assert_array_equal(again["train"][0], SS.record(cfg, "random", seed=1)["train"][0])
+    assert not np.array_equal(again["train"][0], SS.record(cfg, "random", seed=2)["train"][0])
+    # The repeated set's test part replays its training part's pattern; the rhythmic set's is another draw.
+    rep = SS.record(cfg, "repeated", seed=3)
+    assert np.abs(rep["test"][0][:, :7] - rep["train"][0][:150, :7]).max() < 0.05
+    rhy = SS.record(cfg, "rhythmic", seed=3)
+    assert np.abs(rhy["test"][0][:, :7] - rhy["train"][0][:150, :7]).max() > 0.1
+    # Pick and place: the payload is picked up and put down; the shoulder holds more torque while it is carried.
+    pp = SS.record(SS.SimStreamConfig(train_samples=2000, test_samples=0), "pick_place", seed=4)
+    changes = pp["load_changes"]
+    assert len(changes) >= 4 and changes == sorted(changes)
+    # The same recording without the payload: the pitch joints' torques differ while it is carried (2 kg at up
+    # to ~0.9 m), and only by noise and transients otherwise.
+    empty = SS.record(SS.SimStreamConfig(train_samples=2000, test_samples=0, payload_kg=0.0), "pick_place", seed=4)
+    assert empty["load_changes"] == []
+    loaded = np.zeros(2000, dtype=bool)
+    for start, end in zip(changes[0::2], changes[1::2]):
+        loaded[start:end] = True
+    diff = np.abs(pp["train"][1] - empty["train"][1])[:, [1, 3]].mean(axis=1)
+    assert diff[loaded].mean() > 3 * diff[~loaded].mean() and diff[loaded].mean() > 4.0
+    with pytest.raises(ValueError, match="kind"):
+        SS.record(cfg, "sarcos", seed=0)
+
+
+def test_simulated_stream_part_scores_generalisation_and_load_changes():
+    cfg = with_overrides(ID.quick(ID.PRESETS["sim_pick_place"]), {"sim.train_samples": 1200, "sim.test_samples": 300,
+                                                                   "data.standardise_samples": 300,
+                                                                   "methods": ("pcesn", "local_gp_set", "lwpr")})
+    r = ID.run(cfg, seed=0)
+    m = r["metrics"]
+    assert m["stream"]["samples"] == 1200 and m["stream"]["test_samples"] == 300 and m["stream"]["load_changes"] >= 2
+    assert m["stream"]["unseen_samples"] == 900  # the first 300 standardise and tune
+    for name in cfg.methods:
+        assert np.isfinite(m["methods"][name]["test_nmse"]) and np.isfinite(m["methods"][name]["nmse_after_change"])
+        assert m["methods"][name]["nmse"] < m["reference"]["still"]["nmse"], name

@@ -1,7 +1,7 @@
 """The paper's claims (Polydoros et al.) that the stream part can check, as data set beside ours by the report.
 
-Not yet checked (issue 17): the simulated streams (Figs. 3-6) and Table II on the repeated set. The issue's own
-targets on the UR10 stream are claims too, labelled as not the paper's.
+Not yet checked (issue 17): Figs. 3-4 (the PCA layer, the reservoir size) and Table II on the repeated set. The
+issue's own targets on the UR10 stream are claims too, labelled as not the paper's.
 """
 from __future__ import annotations
 
@@ -15,6 +15,9 @@ _TIME_NOTE = ("our machine (2-core VM), the UR10 stream (the paper's Table II is
               "8,918 samples, on its own machine), median per sample, C++ loop")
 
 _TARGET = "(not the paper's: issue 17's target)"
+_SIM_NOTE = ("arm7_torque streams of our making at 125 Hz (the paper's 120 Hz is no whole number of our 1 ms physics "
+             "steps), each seed its own recording; nMSE per joint averaged; inputs standardised on the first 1,000 "
+             "samples, which also fit the GP kernel and choose LWPR's metric; Welch's t-test over the seeds")
 
 CLAIMS = (
     Claim("ur10_pcesn_lowest", "Fig. 7: on the UR10 pick-and-place stream PC-ESN has the lowest error",
@@ -37,6 +40,26 @@ CLAIMS = (
           "timing.lwpr.update_ms.median", "<=", 5.73, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
     Claim("table2_ssgpr_train", "Table II: SSGPR training time per sample", "0.36 ms",
           "timing.ssgpr.update_ms.median", "<=", 0.36, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
+    *(Claim(f"fig6_{kind}_ssgpr_best", f"Fig. 6: SSGPR converges to the lowest error on the {kind} set",
+            "SSGPR best", "ranking.rank.ssgpr", "<=", 1, where={"preset": f"sim_{kind}"}, protocol=_SIM_NOTE,
+            unit="rank", also=("methods.ssgpr.nmse", "nMSE", 1)) for kind in ("rhythmic", "repeated")),
+    *(Claim(f"fig6_{kind}_pcesn_beats_{other}", f"Fig. 6: PC-ESN ahead of {label} on the {kind} set",
+            f"PC-ESN < {label}", "methods.pcesn.nmse", "<", 0.05, where={"preset": f"sim_{kind}"},
+            kind="beats_metric", other=f"methods.{other}.nmse", protocol=_SIM_NOTE, unit="nMSE")
+      for kind in ("rhythmic", "repeated") for other, label in (("lwpr", "LWPR"), ("local_gp_set", "LGP"))),
+    Claim("fig5_pcesn_comparable", "Fig. 5: PC-ESN generalises comparably (rhythmic set, trained then tested)",
+          "comparable nMSE", "ranking.test_over_best.pcesn", "<=", 1.5, where={"preset": "sim_rhythmic"},
+          protocol=_SIM_NOTE + "; the test part is another draw of the same family, learning off; 'comparable' "
+                               "read as within 1.5x of the best method's test nMSE", unit="x best"),
+    Claim("fig7_sim_pcesn_lowest", "Fig. 7: PC-ESN has the lowest error on the simulated pick-and-place stream",
+          "lowest", "ranking.rank.pcesn", "<=", 1, where={"preset": "sim_pick_place"}, protocol=_SIM_NOTE,
+          unit="rank", also=("methods.pcesn.nmse", "nMSE", 1)),
+    *(Claim(f"fig7_sim_pcesn_stabler_than_{other}",
+            f"Fig. 7: PC-ESN more stable than {label} around the payload changes (simulated pick and place)",
+            f"PC-ESN < {label}", "methods.pcesn.nmse_after_change", "<", 0.05, where={"preset": "sim_pick_place"},
+            kind="beats_metric", other=f"methods.{other}.nmse_after_change",
+            protocol=_SIM_NOTE + "; nMSE over the 100 samples after each pick-up and put-down", unit="nMSE")
+      for other, label in (("lwpr", "LWPR"), ("ssgpr", "SSGPR"))),
     Claim("target_pcesn", "myoctl target: PC-ESN on the UR10 stream at least as good as the best ESN peer",
           _TARGET + " ≤ 0.40", "methods.pcesn.nmse", "<=", 0.40, where={"preset": "ur10"}, protocol=_UR10_NOTE,
           unit="nMSE"),

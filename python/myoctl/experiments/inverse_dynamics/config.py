@@ -11,9 +11,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ...config import Config, setting, with_overrides
+from .sim_streams import SimStreamConfig
 
 PARTS = ("stream",)
-STREAMS = ("ur10",)
+STREAMS = ("ur10", "sim_rhythmic", "sim_random", "sim_repeated", "sim_pick_place")
 # The learners the stream part can run: registry model and what sets it apart.
 METHODS = ("pcesn", "pcesn_no_feedback", "esn", "local_gp_set", "incremental_gp", "ssgpr", "lwpr")
 
@@ -24,7 +25,14 @@ class DataConfig(Config):
 
     stream: str = setting("ur10", choices=STREAMS,
                           doc="ur10: the real UR10 pick-and-place recording (URpickNplace.mat, 12,349 samples, "
-                              "inputs q, q̇, q̈ of 6 joints, targets the 6 torques)")
+                              "inputs q, q̇, q̈ of 6 joints, targets the 6 torques); sim_*: recorded from "
+                              "arm7_torque (sim_streams.py), each seed its own recording, a test part learned "
+                              "from never")
+    standardise_samples: int = setting(1000, unit="samples", range="[10, 1000000]",
+                                       doc="sim_*: inputs and targets standardised on the first N training samples "
+                                           "(the issue's 1,000), which also serve as the hyper part")
+    change_window: int = setting(100, unit="samples", range="[1, 100000]",
+                                 doc="sim_pick_place: the nMSE over this many samples after each load change (ours)")
     path: str = setting("", doc="the recording's file or directory ('' = $MYOCTL_DATA_DIR, then shared/data)")
     max_samples: int = setting(0, unit="samples", range="[0, 1000000000]",
                                doc="run on the first N samples of the stream only (0 = all: the headline)")
@@ -106,12 +114,15 @@ class InverseDynamicsConfig(Config):
     reservoir: ReservoirConfig = field(default_factory=ReservoirConfig)
     gp: GPFamilyConfig = field(default_factory=GPFamilyConfig)
     lwpr: LwprSettings = field(default_factory=LwprSettings)
+    sim: SimStreamConfig = field(default_factory=SimStreamConfig)
 
 
 BASE = InverseDynamicsConfig()
 UR10 = BASE
 UR10_PREVIOUS_TORQUE = with_overrides(BASE, {"data.previous_torque_input": True})
-PRESETS = {"ur10": UR10, "ur10_previous_torque": UR10_PREVIOUS_TORQUE}
+SIM = {kind: with_overrides(BASE, {"data.stream": f"sim_{kind}"}) for kind in ("rhythmic", "random", "repeated",
+                                                                              "pick_place")}
+PRESETS = {"ur10": UR10, "ur10_previous_torque": UR10_PREVIOUS_TORQUE, **{f"sim_{k}": v for k, v in SIM.items()}}
 
 
 def quick(cfg: InverseDynamicsConfig) -> InverseDynamicsConfig:

@@ -25,6 +25,8 @@ def _running(cfg, r, out_dir):
         ref = m["reference"][key.removeprefix("reference_")]["nmse"]
         ax.plot(ends, vals, color="0.4", lw=0.9, ls="--" if key.endswith("still") else ":",
                 label=f"{label}: {ref:.3f}")
+    for i, c in enumerate(r["traces"].get("load_changes") or []):
+        ax.axvline(c, color="0.75", lw=0.6, zorder=0, label="payload picked up / put down" if i == 0 else None)
     ax.set_yscale("log")
     ax.set_xlabel("sample of the stream")
     ax.set_ylabel(f"nMSE over {cfg.data.running_window} samples")
@@ -52,9 +54,29 @@ def _joint0(cfg, r, out_dir):
     return save_figure(fig, out_dir, "joint1_predictions.png")
 
 
+def _generalisation(cfg, r, out_dir):
+    import matplotlib.pyplot as plt
+
+    m = r["metrics"]
+    names = [n for n in cfg.methods if "test_nmse" in m["methods"][n]]
+    x = np.arange(len(names))
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    ax.bar(x - 0.2, [m["methods"][n]["nmse"] for n in names], 0.4, label="online, over the training part")
+    ax.bar(x + 0.2, [m["methods"][n]["test_nmse"] for n in names], 0.4, label="test part, learning off")
+    ax.set_xticks(x, [LABELS[n] for n in names], rotation=20, ha="right", fontsize=7)
+    ax.set_ylabel("nMSE")
+    ax.set_yscale("log")
+    ax.set_title(f"{m['stream']['name']}: generalisation (the paper's Fig. 5)", fontsize=9)
+    ax.legend(fontsize=7)
+    return save_figure(fig, out_dir, "generalisation.png")
+
+
 def figures(cfg: InverseDynamicsConfig, r: dict, out_dir: str) -> list[str]:
     figure_backend()
-    return [_running(cfg, r, out_dir), _joint0(cfg, r, out_dir)]
+    names = [_running(cfg, r, out_dir), _joint0(cfg, r, out_dir)]
+    if r["metrics"]["stream"].get("test_samples"):
+        names.append(_generalisation(cfg, r, out_dir))
+    return names
 
 
 def summary(cfg: InverseDynamicsConfig, r: dict) -> str:

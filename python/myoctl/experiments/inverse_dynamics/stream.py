@@ -16,6 +16,7 @@ import numpy as np
 from ... import datasets
 from ..._core import evaluate_stream, make_regressor
 from ...gp import SEKernel, fit_hyperparameters
+from . import sim_streams
 from .config import InverseDynamicsConfig
 
 # What each method is, for figures and the report.
@@ -32,15 +33,32 @@ RESERVOIRS = ("pcesn", "pcesn_no_feedback", "esn")
 KERNEL_METHODS = ("local_gp_set", "incremental_gp", "ssgpr")
 
 
-def load(cfg: InverseDynamicsConfig) -> dict:
-    """The stream, its hyper part and which stream rows the hyper part holds."""
-    ur = datasets.load_ur10(cfg.data.path or None)
-    X, Y, HX, HY = ur.stream.inputs, ur.stream.targets, ur.hyper.inputs, ur.hyper.targets
+def load(cfg: InverseDynamicsConfig, seed: int) -> dict:
+    """The stream, its test part (may be empty), its hyper part (the rows inputs are standardised on and the
+    kernel and LWPR's metric are chosen on) and which stream rows the hyper part holds."""
+    if cfg.data.stream == "ur10":
+        ur = datasets.load_ur10(cfg.data.path or None)
+        s = {"name": "ur10", "X": ur.stream.inputs, "Y": ur.stream.targets, "hyper_X": ur.hyper.inputs,
+             "hyper_Y": ur.hyper.targets, "in_hyper": ur.in_hyper, "source": ur.stream.source,
+             "test_X": np.zeros((0, ur.stream.inputs.shape[1])), "test_Y": np.zeros((0, ur.stream.targets.shape[1])),
+             "load_changes": None}
+    else:
+        rec = sim_streams.record(cfg.sim, cfg.data.stream.removeprefix("sim_"), seed)
+        X, Y = rec["train"]
+        first = min(cfg.data.standardise_samples, len(X))
+        in_hyper = np.zeros(len(X), dtype=bool)
+        in_hyper[:first] = True
+        s = {"name": cfg.data.stream, "X": X, "Y": Y, "hyper_X": X[:first], "hyper_Y": Y[:first],
+             "in_hyper": in_hyper, "source": f"arm7_torque, {cfg.data.stream.removeprefix('sim_')} (seed {seed})",
+             "test_X": rec["test"][0], "test_Y": rec["test"][1], "load_changes": rec["load_changes"]}
     if cfg.data.previous_torque_input:
-        X, HX = with_previous_targets(X, Y, HX, HY)
-    n = cfg.data.max_samples or len(X)
-    return {"name": "ur10", "X": X[:n], "Y": Y[:n], "hyper_X": HX, "hyper_Y": HY, "in_hyper": ur.in_hyper[:n],
-            "source": ur.stream.source, "target_names": ur.stream.target_names}
+        X = s["X"]
+        s["X"], s["hyper_X"] = with_previous_targets(X, s["Y"], s["hyper_X"], s["hyper_Y"])
+        s["test_X"] = np.hstack([s["test_X"], np.vstack([s["test_Y"][:1], s["test_Y"][:-1]])])
+    n = cfg.data.max_samples or len(s["X"])
+    for k in ("X", "Y", "in_hyper"):
+        s[k] = s[k][:n]
+    return s
 
 
 def with_previous_targets(X, Y, HX, HY):
@@ -158,8 +176,17 @@ def _times_ms(seconds: np.ndarray) -> dict:
             "mean": float(ms.mean())}
 
 
+def after_changes(P: np.ndarray, T: np.ndarray, changes, window: int) -> float:
+    """nMSE over the `window` samples after each load change (normaliser: the whole stream's target
+    variance per joint, as the running nMSE), averaged over the changes; NaN without changes."""
+    var = np.where(T.var(axis=0) > 0, T.var(axis=0), 1.0)
+    vals = [float((((P[c:c + window] - T[c:c + window]) ** 2).mean(axis=0) / var).mean())
+            for c in changes if c + window <= len(T)]
+    return float(np.mean(vals)) if vals else float("nan")
+
+
 def run_stream(cfg: InverseDynamicsConfig, seed: int) -> dict:
-    s = load(cfg)
+    s = load(cfg, seed)
     X, Y = s["X"], s["Y"]
     mu, sd = standardiser(s["hyper_X"])
     ymu, ysd = standardiser(s["hyper_Y"])
@@ -167,8 +194,12 @@ def run_stream(cfg: InverseDynamicsConfig, seed: int) -> dict:
     unseen = ~s["in_hyper"]
     metrics: dict = {"stream": {"name": s["name"], "source": s["source"], "samples": len(X),
                                 "unseen_samples": int(unseen.sum())}}
+    if s["load_changes"] is not None:
+        metrics["stream"]["load_changes"] = len(s["load_changes"])
+    if len(s["test_X"]):
+        metrics["stream"]["test_samples"] = len(s["test_X"])
     timing: dict = {}
-    traces: dict = {"running": {}, "joint0": {"target": Y[:, 0]}}
+    traces: dict = {"running": {}, "joint0": {"target": Y[:, 0]}, "load_changes": s["load_changes"]}
 
     HXs, HYs = (s["hyper_X"] - mu) / sd, (s["hyper_Y"] - ymu) / ysd
     kernel = None
@@ -202,11 +233,23 @@ def run_stream(cfg: InverseDynamicsConfig, seed: int) -> dict:
                         "wall_s": wall}
         traces["running"][name] = running_nmse(P, Y, cfg.data.running_window)
         traces["joint0"][name] = P[:, 0]
+        if s["load_changes"]:
+            metrics["methods"][name]["nmse_after_change"] = after_changes(P, Y, s["load_changes"],
+                                                                         cfg.data.change_window)
+        if len(s["test_X"]):
+            # Generalisation (the paper's Fig. 5): the learned model predicts the test part without learning.
+            T = evaluate_stream(model, (s["test_X"] - mu) / sd, learn=False)["predictions"] * ysd + ymu
+            metrics["methods"][name]["test_nmse"] = float(nmse_per_joint(T, s["test_Y"]).mean())
 
     ranked = sorted(cfg.methods, key=lambda m: metrics["methods"][m]["nmse"])
     metrics["ranking"] = {"best": ranked[0], "best_nmse": metrics["methods"][ranked[0]]["nmse"],
                           "order": ranked,
                           "max_range_ratio": max(metrics["methods"][m]["max_range_ratio"] for m in cfg.methods)}
+    metrics["ranking"]["rank"] = {m: ranked.index(m) + 1 for m in cfg.methods}  # 1 = lowest nMSE
     if "pcesn" in cfg.methods:
         metrics["ranking"]["pcesn_rank"] = ranked.index("pcesn") + 1
+    if len(s["test_X"]):
+        best_test = min(metrics["methods"][m]["test_nmse"] for m in cfg.methods)
+        metrics["ranking"]["test_over_best"] = {m: metrics["methods"][m]["test_nmse"] / best_test
+                                                for m in cfg.methods}
     return {"metrics": metrics, "timing": timing, "traces": traces}

@@ -165,7 +165,7 @@ def test_simulated_streams_are_consistent_recordings():
     again = SS.record(cfg, "random", seed=1)
     np.testing.assert_array_equal(again["train"][0], SS.record(cfg, "random", seed=1)["train"][0])
     assert not np.array_equal(again["train"][0], SS.record(cfg, "random", seed=2)["train"][0])
-    # The repeated set's test part replays its training part's pattern; the rhythmic set's is another draw.
+    # The repeated set's test part replays its training part's pattern; the rhythmic set's has other phases.
     rep = SS.record(cfg, "repeated", seed=3)
     assert np.abs(rep["test"][0][:, :7] - rep["train"][0][:150, :7]).max() < 0.05
     rhy = SS.record(cfg, "rhythmic", seed=3)

@@ -11,8 +11,10 @@ _UR10_NOTE = ("nMSE per joint (MSE / variance of the evaluated targets) averaged
               "sample of the stream predicted before it is learned, inputs and targets standardised on the "
               "hyper part; LWPR is myoctl's C++ implementation (its initial metric chosen on the hyper part), not "
               "the paper's library; the GP family's kernels by ML-II on the hyper part, every other setting ours")
-_TIME_NOTE = ("our machine (2-core VM), the UR10 stream (the paper's Table II is on its repeated rhythmic set, "
-              "8,918 samples, on its own machine), median per sample, C++ loop")
+_TIME_NOTE = ("our machine (2-core VM) and our repeated set (arm7_torque, 21 inputs, 7 torques; the paper's is "
+              "BaxterRepeat, 8,918 samples, on its machine); median per sample over the online part, in the C++ "
+              "loop; p99.9 beside it")
+_TIME_UR10_NOTE = "our machine (2-core VM), the UR10 stream, median per sample in the C++ loop; p99.9 beside it"
 
 _TARGET = "(not the paper's: issue 17's target)"
 _SIM_NOTE = ("arm7_torque streams of our making at 125 Hz (the paper's 120 Hz is no whole number of our 1 ms physics "
@@ -29,17 +31,30 @@ CLAIMS = (
           where={"preset": "ur10_previous_torque"},
           protocol=_UR10_NOTE + "; ours: the GP family also gets the previous sample's measured torques as inputs",
           unit="rank", also=("methods.pcesn.nmse", "nMSE", 1)),
-    Claim("table2_pcesn_train", "Table II: PC-ESN training time per sample at 600 units", "30.38 ms",
-          "timing.pcesn.update_ms.median", "<=", 30.38, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
-    Claim("table2_pcesn_predict", "Table II: PC-ESN prediction time per sample at 600 units", "0.56 ms",
-          "timing.pcesn.predict_ms.median", "<=", 0.56, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
-    Claim("table2_lgp_train", "Table II: LGP training time per sample", "11.10 ms",
-          "timing.local_gp_set.update_ms.median", "<=", 11.10, where={"preset": "ur10"}, protocol=_TIME_NOTE,
-          unit="ms"),
-    Claim("table2_lwpr_train", "Table II: LWPR training time per sample", "5.73 ms",
-          "timing.lwpr.update_ms.median", "<=", 5.73, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
-    Claim("table2_ssgpr_train", "Table II: SSGPR training time per sample", "0.36 ms",
-          "timing.ssgpr.update_ms.median", "<=", 0.36, where={"preset": "ur10"}, protocol=_TIME_NOTE, unit="ms"),
+    # Table II, on our repeated set (the paper's: 8,918 samples of BaxterRepeat; ours 6,000 learned online):
+    # per-sample training and prediction times, and the hyperparameter fitting.
+    *(Claim(f"table2_{name}_{what}", f"Table II: {label} {word} time per sample", f"{paper:g} ms",
+            f"timing.{name}.{what}_ms.median", "<=", paper, where={"preset": "sim_repeated"}, protocol=_TIME_NOTE,
+            unit="ms", also=(f"timing.{name}.{what}_ms.p99_9", "ms p99.9", 1))
+      for name, label, train, predict in (("lwpr", "LWPR", 5.73, 5.7), ("local_gp_set", "LGP", 11.10, 5.44),
+                                          ("ssgpr", "SSGPR", 0.36, 0.34), ("pcesn", "PC-ESN (600 units)", 30.38, 0.56))
+      for what, word, paper in (("update", "training", train), ("predict", "prediction", predict))),
+    Claim("table2_lgp_fit", "Table II: LGP hyperparameter fitting", "36,520 ms", "timing.kernel_fit_s", "<=", 36.52,
+          where={"preset": "sim_repeated"},
+          protocol=_TIME_NOTE + "; ours: one ML-II fit of the SE kernel shared by LGP, the windowed GP and SSGPR, "
+                                "on 800 points", unit="s"),
+    Claim("table2_ssgpr_fit", "Table II: SSGPR hyperparameter fitting", "274,170 ms", "timing.kernel_fit_s", "<=",
+          274.17, where={"preset": "sim_repeated"}, protocol=_TIME_NOTE + "; the same fit as LGP's", unit="s"),
+    # The issue's speed targets (not the paper's), on the UR10 stream.
+    *(Claim(f"target_{name}_{what}_time", f"myoctl target: {label} {what} per sample on the UR10 stream",
+            f"{_TARGET} ≤ {limit:g} ms", f"timing.{name}.{what}_ms.median", "<=", limit, where={"preset": "ur10"},
+            protocol=_TIME_UR10_NOTE, unit="ms", also=(f"timing.{name}.{what}_ms.p99_9", "ms p99.9", 1))
+      for name, label in (("pcesn", "PC-ESN (600 units)"), ("local_gp_set", "LGP"))
+      for what, limit in (("update", 0.2), ("predict", 0.05))),
+    *(Claim(f"target_{name}_faster_than_lwpr_library", f"myoctl target: {name} trains faster per sample than the "
+            "LWPR library on the UR10 stream", f"{_TARGET} < 0.6 ms (the library's 0.6-1.3 ms)",
+            f"timing.{name}.update_ms.median", "<", 0.6, where={"preset": "ur10"}, protocol=_TIME_UR10_NOTE,
+            unit="ms") for name in ("pcesn", "esn", "local_gp_set", "incremental_gp", "ssgpr", "lwpr")),
     *(Claim(f"fig6_{kind}_ssgpr_best", f"Fig. 6: SSGPR converges to the lowest error on the {kind} set",
             "SSGPR best", "ranking.rank.ssgpr", "<=", 1, where={"preset": f"sim_{kind}"}, protocol=_SIM_NOTE,
             unit="rank", also=("methods.ssgpr.nmse", "nMSE", 1)) for kind in ("rhythmic", "repeated")),
@@ -49,7 +64,7 @@ CLAIMS = (
       for kind in ("rhythmic", "repeated") for other, label in (("lwpr", "LWPR"), ("local_gp_set", "LGP"))),
     Claim("fig5_pcesn_comparable", "Fig. 5: PC-ESN generalises comparably (rhythmic set, trained then tested)",
           "comparable nMSE", "ranking.test_over_best.pcesn", "<=", 1.5, where={"preset": "sim_rhythmic"},
-          protocol=_SIM_NOTE + "; the test part is another draw of the same family, learning off; 'comparable' "
+          protocol=_SIM_NOTE + "; the test part: the same sinusoids' frequencies and amplitudes with other phases, learning off; 'comparable' "
                                "read as within 1.5x of the best method's test nMSE", unit="x best"),
     Claim("fig7_sim_pcesn_lowest", "Fig. 7: PC-ESN has the lowest error on the simulated pick-and-place stream",
           "lowest", "ranking.rank.pcesn", "<=", 1, where={"preset": "sim_pick_place"}, protocol=_SIM_NOTE,

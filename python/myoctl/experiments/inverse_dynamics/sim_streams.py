@@ -6,7 +6,8 @@ torques that produced q̈) is recorded, so samples come at 125 Hz. The paper's s
 whole number of our 1 ms physics steps): 125 Hz is the nearest rate we can sample exactly (and the UR10's own).
 
 Kinds (the paper's sets they stand for in brackets):
-  rhythmic   three sinusoids per joint, 0.1-0.5 Hz (Sarcos); the test part is another draw
+  rhythmic   three sinusoids per joint, 0.1-0.5 Hz (Sarcos); the test part has the same frequencies and
+             amplitudes, other phases
   random     minimum-jerk moves between random via-points every 1-2 s (BaxterRand)
   repeated   one 10 s rhythmic pattern played again and again (BaxterRepeat)
   pick_place moves between a pick and a place pose with a payload picked up and put down every cycle (UR10)
@@ -55,10 +56,11 @@ def sizes(cfg: SimStreamConfig, kind: str) -> tuple[int, int]:
     return (cfg.train_samples or train, test if cfg.test_samples < 0 else cfg.test_samples)
 
 
-def _rhythmic(rng, n_joints: int, amplitude: float):
-    freqs = rng.uniform(0.1, 0.5, (n_joints, 3))
-    phases = rng.uniform(0, 2 * np.pi, (n_joints, 3))
-    amps = rng.dirichlet(np.ones(3), n_joints) * amplitude
+def _rhythmic(param_rng, phase_rng, n_joints: int, amplitude: float):
+    """Three sinusoids per joint: frequencies and amplitudes from param_rng, phases from phase_rng."""
+    freqs = param_rng.uniform(0.1, 0.5, (n_joints, 3))
+    phases = phase_rng.uniform(0, 2 * np.pi, (n_joints, 3))
+    amps = param_rng.dirichlet(np.ones(3), n_joints) * amplitude
 
     def ref(t):
         arg = 2 * np.pi * freqs * t + phases
@@ -82,13 +84,15 @@ def _min_jerk_through(points: np.ndarray, times: np.ndarray):
     return ref
 
 
-def _reference(cfg: SimStreamConfig, kind: str, rng, n_joints: int, duration: float):
-    """q_ref(t), q̇_ref(t) (relative to the centre pose), and for pick_place the payload mass over time."""
+def _reference(cfg: SimStreamConfig, kind: str, rng, shared_rng, n_joints: int, duration: float):
+    """q_ref(t), q̇_ref(t) (relative to the centre pose), and for pick_place the payload mass over time. rng is
+    the part's own; shared_rng draws what the training and test parts share (the rhythmic set's frequencies and
+    amplitudes: its test part is the same motion with other phases, as the paper's sets are one kind of motion)."""
     a = cfg.amplitude
     if kind == "rhythmic":
-        return _rhythmic(rng, n_joints, a), None
+        return _rhythmic(shared_rng, rng, n_joints, a), None
     if kind == "repeated":
-        base = _rhythmic(rng, n_joints, a)  # the caller gives both parts the same rng: the same pattern
+        base = _rhythmic(rng, rng, n_joints, a)  # the caller gives both parts the same rng: the same pattern
         period = 10.0
 
         def ref(t):
@@ -148,7 +152,8 @@ def record(cfg: SimStreamConfig, kind: str, seed: int) -> dict:
         duration = count * CONTROL_PER_SAMPLE * dt
         # The repeated set's test part plays the same pattern as its training part.
         part_rng = np.random.default_rng(base_seed if kind == "repeated" else base_seed + part)
-        ref, mass = _reference(cfg, kind, part_rng, n, duration)
+        shared_rng = np.random.default_rng([base_seed, 1])
+        ref, mass = _reference(cfg, kind, part_rng, shared_rng, n, duration)
         plant.set_joint_positions(centre + ref(0.0)[0])
         X, Y = np.empty((count, 3 * n)), np.empty((count, n))
         loaded = 0.0

@@ -24,6 +24,7 @@
 #include "bindings.h"
 #include "myoctl/gp/bounded_minimizer.h"
 #include "myoctl/core/errors.h"
+#include "myoctl/core/stream_evaluation.h"
 #include "myoctl/gp/gaussian_process.h"
 #include "myoctl/gp/hyperparameters.h"
 #include "myoctl/gp/incremental_gp.h"
@@ -736,21 +737,11 @@ without the GIL (a prediction uses the model's working buffers).)");
       .def(
           "predict_batch",
           [](py::object self, const MatrixRef& X, bool return_variance) {
+            // A prediction changes nothing an LWPR learns: the stream loop with learning off is the batch.
             LWPR& model = self.cast<LWPR&>();
-            check_shape("X", X, -1, model.n_inputs());
             auto rows = writing(self, [&] {
-              Matrix mean(X.rows(), model.n_outputs());
-              Vector var(return_variance ? X.rows() : 0), m(model.n_outputs()), x(X.cols());
-              for (Index i = 0; i < X.rows(); ++i) {
-                x = X.row(i).transpose();
-                if (return_variance) {
-                  var[i] = model.predict_into(x, m);
-                } else {
-                  model.predict_mean_into(x, m);
-                }
-                mean.row(i) = m.transpose();
-              }
-              return std::make_pair(std::move(mean), std::move(var));
+              StreamEvaluation e = evaluate_stream(model, X, Matrix(0, model.n_outputs()), {false, return_variance});
+              return std::make_pair(std::move(e.predictions), std::move(e.variances));
             });
             return batch_result(std::move(rows), return_variance);
           },

@@ -52,19 +52,23 @@ def load(cfg: InverseDynamicsConfig, seed: int) -> dict:
              "in_hyper": in_hyper, "source": f"arm7_torque, {cfg.data.stream.removeprefix('sim_')} (seed {seed})",
              "test_X": rec["test"][0], "test_Y": rec["test"][1], "load_changes": rec["load_changes"]}
     if cfg.data.previous_torque_input:
-        X = s["X"]
-        s["X"], s["hyper_X"] = with_previous_targets(X, s["Y"], s["hyper_X"], s["hyper_Y"])
-        s["test_X"] = np.hstack([s["test_X"], np.vstack([s["test_Y"][:1], s["test_Y"][:-1]])])
+        s["X"], s["hyper_X"] = with_previous_targets(s["X"], s["Y"], s["hyper_X"], s["hyper_Y"])
+        s["test_X"] = np.hstack([s["test_X"], previous_rows(s["test_Y"])])
     n = cfg.data.max_samples or len(s["X"])
     for k in ("X", "Y", "in_hyper"):
         s[k] = s[k][:n]
     return s
 
 
+def previous_rows(Y: np.ndarray) -> np.ndarray:
+    """Row t - 1 of Y at row t (row 0 keeps its own): the previous sample, one step late."""
+    return np.vstack([Y[:1], Y[:-1]])
+
+
 def with_previous_targets(X, Y, HX, HY):
     """Inputs with the previous sample's measured targets appended (the first sample gets its own). The hyper
     rows are rows of the stream, so each gets the targets of the stream row before the one it copies."""
-    prev = np.vstack([Y[:1], Y[:-1]])
+    prev = previous_rows(Y)
     index = {}
     for t, row in enumerate(np.hstack([X, Y])):
         index.setdefault(row.tobytes(), t)
@@ -139,10 +143,20 @@ def make_method(name: str, cfg: InverseDynamicsConfig, n_in: int, n_out: int, ke
     return make_regressor("ssgpr", n_in, n_out, n_features=g.ssgpr_features, seed=seed, **k)
 
 
+def target_variance(T: np.ndarray) -> np.ndarray:
+    """The nMSE normaliser: the variance of each target column (a constant column: 1)."""
+    var = T.var(axis=0)
+    return np.where(var > 0, var, 1.0)
+
+
 def nmse_per_joint(P: np.ndarray, T: np.ndarray) -> np.ndarray:
     """MSE / variance of the evaluated targets, per column."""
-    var = T.var(axis=0)
-    return ((P - T) ** 2).mean(axis=0) / np.where(var > 0, var, 1.0)
+    return ((P - T) ** 2).mean(axis=0) / target_variance(T)
+
+
+def _window_nmse(P: np.ndarray, T: np.ndarray, var: np.ndarray, start: int, end: int) -> float:
+    """nMSE of rows start..end-1 with a given normaliser, averaged over the columns."""
+    return float((((P[start:end] - T[start:end]) ** 2).mean(axis=0) / var).mean())
 
 
 def score(P: np.ndarray, T: np.ndarray, unseen: np.ndarray, tail_fraction: float) -> dict:
@@ -161,10 +175,9 @@ def score(P: np.ndarray, T: np.ndarray, unseen: np.ndarray, tail_fraction: float
 def running_nmse(P: np.ndarray, T: np.ndarray, window: int) -> tuple[np.ndarray, np.ndarray]:
     """nMSE over consecutive windows (normaliser: the whole stream's target variance per joint, so that
     windows are comparable); the window ends (sample index) and the values."""
-    var = T.var(axis=0)
-    var = np.where(var > 0, var, 1.0)
+    var = target_variance(T)
     ends = np.arange(window, len(T) + 1, window)
-    vals = np.array([float((((P[e - window:e] - T[e - window:e]) ** 2).mean(axis=0) / var).mean()) for e in ends])
+    vals = np.array([_window_nmse(P, T, var, e - window, e) for e in ends])
     return ends, vals
 
 
@@ -179,9 +192,8 @@ def _times_ms(seconds: np.ndarray) -> dict:
 def after_changes(P: np.ndarray, T: np.ndarray, changes, window: int) -> float:
     """nMSE over the `window` samples after each load change (normaliser: the whole stream's target
     variance per joint, as the running nMSE), averaged over the changes; NaN without changes."""
-    var = np.where(T.var(axis=0) > 0, T.var(axis=0), 1.0)
-    vals = [float((((P[c:c + window] - T[c:c + window]) ** 2).mean(axis=0) / var).mean())
-            for c in changes if c + window <= len(T)]
+    var = target_variance(T)
+    vals = [_window_nmse(P, T, var, c, c + window) for c in changes if c + window <= len(T)]
     return float(np.mean(vals)) if vals else float("nan")
 
 
@@ -216,7 +228,7 @@ def run_stream(cfg: InverseDynamicsConfig, seed: int) -> dict:
 
     # Reference lines a trivial predictor reaches: the hyper part's mean torque, and the measured torque of
     # the previous sample (one sample late).
-    references = {"still": np.broadcast_to(ymu, Y.shape), "one_step_late": np.vstack([Y[:1], Y[:-1]])}
+    references = {"still": np.broadcast_to(ymu, Y.shape), "one_step_late": previous_rows(Y)}
     metrics["reference"] = {k: score(P, Y, unseen, cfg.data.tail_fraction) for k, P in references.items()}
     for k, P in references.items():
         traces["running"][f"reference_{k}"] = running_nmse(P, Y, cfg.data.running_window)

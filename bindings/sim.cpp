@@ -10,6 +10,7 @@
 #include "bindings.h"
 #include "myoctl/core/errors.h"
 #include "myoctl/sim/configuration_check.h"
+#include "myoctl/sim/site_kinematics.h"
 #include "myoctl/sim/model_files.h"
 #include "myoctl/sim/mujoco_handles.h"
 #include "myoctl/sim/pam.h"
@@ -336,6 +337,14 @@ Observation
            "restores the model's own activity.")
       .def("equality_active", locked(&Plant::equality_active), py::arg("name"),
            "Whether the equality constraint `name` is on.")
+      .def("site_position", locked(&Plant::site_position), py::arg("site"),
+           "World position (3,) of the model's site `site`, m, now (ground truth, for evaluation). ValueError "
+           "listing the model's sites for an unknown name.")
+      .def("body_pose", locked(&Plant::body_pose), py::arg("body"),
+           "World pose of body `body` now: (position (3,), m; quaternion (4,), w x y z, w >= 0) (ground truth, "
+           "for evaluation).")
+      .def("contact_pairs", locked(&Plant::contact_pairs),
+           "The (geom, geom) name pairs in contact now, each once (ground truth, for evaluation).")
       .def("set_body_offset", locked(&Plant::set_body_offset), py::arg("body"), py::arg("pos"), py::arg("quat"), R"doc(
 Move a body (and everything on it) relative to its nominal place in its parent.
 
@@ -382,6 +391,47 @@ Threading: not thread-safe; calls on one object are serialised by its lock.
       .def_property_readonly("n_joints", &ConfigurationCheck::n_joints);
 }
 
+void bind_site_kinematics(py::module_& m) {
+  py::class_<SiteKinematics>(m, "SiteKinematics", R"doc(
+The robot's kinematic model of one site (site_kinematics.h): its world
+position and translational Jacobian at any joint configuration, from a copy
+of the plant's nominal model (the plant's state and faults are untouched and
+unknown to it). The ds_reaching controller's J and the demonstrations'
+forward kinematics.
+
+Notes
+-----
+Threading: not thread-safe; calls on one object are serialised by its lock.
+)doc")
+      .def(py::init([](const Plant& plant, const std::string& site) {
+             ObjectLock<Gil::kKeep> lock(plant);
+             return std::make_unique<SiteKinematics>(plant, site);
+           }),
+           py::arg("plant"), py::arg("site"))
+      .def_property_readonly("n_joints", &SiteKinematics::n_joints)
+      .def_property_readonly("site", &SiteKinematics::site)
+      .def(
+          "position",
+          [](SiteKinematics& k, const Vector& joint_positions) {
+            ObjectLock<Gil::kKeep> lock(k);
+            Vector out(3);
+            k.position(joint_positions, out);
+            return out;
+          },
+          py::arg("joint_positions"), "The site's world position (3,), m, at joint_positions ((n_joints,), rad).")
+      .def(
+          "jacobian",
+          [](SiteKinematics& k, const Vector& joint_positions) {
+            ObjectLock<Gil::kKeep> lock(k);
+            Vector position(3);
+            Matrix jac(3, k.n_joints());
+            k.jacobian(joint_positions, position, jac);
+            return py::make_tuple(position, jac);
+          },
+          py::arg("joint_positions"),
+          "(position (3,), J (3, n_joints) = d position / d joint_positions) at joint_positions.");
+}
+
 }  // namespace
 
 void bind_sim(py::module_& m) {
@@ -395,6 +445,7 @@ void bind_sim(py::module_& m) {
   bind_plant_description(m);
   bind_plant(m);
   bind_configuration_check(m);
+  bind_site_kinematics(m);
 }
 
 }  // namespace myoctl::bindings

@@ -10,6 +10,7 @@ set(MYOCTL_SIM_SOURCES
   src/sim/plant.cpp
   src/sim/plant_description.cpp
   src/sim/sensor_noise.cpp
+  src/sim/site_kinematics.cpp
 )
 include(src/core/sources.cmake)
 include(src/gp/sources.cmake)

@@ -18,9 +18,9 @@
   its opening marked by site "target_box"; a chess piece (a
   30 g king, 8 cm tall, free body "chess_piece") standing at (0.26, 0.0),
   its grasp point marked by site "target_piece". The hand: a palm
-  ("hand_geom"), two fingers below its -x edge ("finger_index",
-  "finger_middle") and an opposed thumb on its +x side ("thumb"), rigid, 80 g
-  in all; site "grasp_center" marks the point between thumb and fingers that
+  ("hand_geom"), two fingers on its -y side ("finger_index",
+  "finger_middle") and an opposed thumb on its +y side ("thumb"), 30 mm
+  apart across the elbow axis, rigid, 80 g in all; site "grasp_center" marks the point between thumb and fingers that
   a grasp brings to the piece's target_piece. Palm, fingers and thumb collide
   with the table, the box and the piece; the piece with the table and the
   box. The hand marker "marker_hand" is at the palm. The object the box
@@ -33,7 +33,8 @@
   marker.
 
   Workspace (tests/cpp/sim/test_models.cpp, random targets held 0.5 s): the
-  hand covers 0.39 x 0.44 x 0.53 m.
+  hand covers 0.34 x 0.45 x 0.44 m (holds that end touching the scene not
+  counted).
   Physics step 2 ms (Euler); default control period 10 ms; dead time 10 ms.
 -->
 <mujoco model="arm4_reach">
@@ -42,7 +43,7 @@
   <custom>
     <numeric name="myoctl_control_dt" data="0.01"/>
     <numeric name="myoctl_dead_time" data="0.01"/>
-    <numeric name="myoctl_workspace" data="0.39 0.44 0.53"/>
+    <numeric name="myoctl_workspace" data="0.34 0.45 0.44"/>
     <numeric name="noise:joint_position" data="5e-4"/>
     <numeric name="quant:joint_position" data="1e-3"/>
   </custom>
@@ -94,21 +95,23 @@
         <geom name="forearm_geom" type="capsule" fromto="0 0 0 0 0 -0.14" size="0.018" mass="0.17"/>
         <geom name="hand_geom" type="box" pos="0 0 -0.17" size="0.012 0.025 0.035" mass="0.058"
               contype="1" conaffinity="1" friction="1 0.005 0.0001"/>
-        <!-- two fingers below the palm's -x edge and an opposed thumb on its
-             +x side: a fork around grasp_center that a chess piece fits in -->
-        <geom name="finger_index" type="capsule" fromto="-0.008 0.011 -0.205 -0.008 0.011 -0.25" size="0.006"
+        <!-- two fingers on the palm's -y side and an opposed thumb on its +y
+             side (across the elbow axis, so that with the arm reaching over
+             the table the thumb-finger line is horizontal): a fork around
+             grasp_center that a standing chess piece fits in, 30 mm wide -->
+        <geom name="finger_index" type="capsule" fromto="0.008 -0.021 -0.2 0.008 -0.021 -0.25" size="0.006"
               mass="0.007" contype="1" conaffinity="1" friction="1 0.005 0.0001"/>
-        <geom name="finger_middle" type="capsule" fromto="-0.008 -0.011 -0.205 -0.008 -0.011 -0.25" size="0.006"
+        <geom name="finger_middle" type="capsule" fromto="-0.008 -0.021 -0.2 -0.008 -0.021 -0.25" size="0.006"
               mass="0.007" contype="1" conaffinity="1" friction="1 0.005 0.0001"/>
-        <geom name="thumb" type="capsule" fromto="0.016 0 -0.19 0.032 0 -0.235" size="0.007"
+        <geom name="thumb" type="capsule" fromto="0 0.022 -0.19 0 0.022 -0.245" size="0.007"
               mass="0.008" contype="1" conaffinity="1" friction="1 0.005 0.0001"/>
-        <site name="grasp_center" pos="0.012 0 -0.228" size="0.006" rgba="0.9 0.7 0.1 1"/>
+        <site name="grasp_center" pos="0 0 -0.228" size="0.006" rgba="0.9 0.7 0.1 1"/>
         <site name="marker_hand" pos="0 0 -0.18" size="0.012" rgba="0.1 0.6 0.1 1"/>
       </body>
     </body>
     <!-- the object the box task carries (a 3 cm cube, 20 g), held at
          grasp_center by the weld "grasp" until the experiment releases it -->
-    <body name="object" pos="0.012 -0.1 0.242">
+    <body name="object" pos="0 -0.1 0.242">
       <freejoint name="object_free"/>
       <geom name="object_geom" class="scene" type="box" size="0.015 0.015 0.015" mass="0.02" rgba="0.85 0.35 0.2 1"/>
     </body>
@@ -131,6 +134,6 @@
   <keyframe>
     <!-- chess piece free joint (position, quaternion), the four arm joints,
          then the object's free joint at the home pose's grasp_center -->
-    <key name="home" qpos="0.26 0 0.40 1 0 0 0  0.3 0.2 0 1.3  0.279395 -0.145580 0.501061 0.693226 -0.087612 -0.713772 0.047863"/>
+    <key name="home" qpos="0.26 0 0.40 1 0 0 0  0.3 0.2 0 1.3  0.279677 -0.147877 0.489286 0.693226 -0.087612 -0.713772 0.047863"/>
   </keyframe>
 </mujoco>

@@ -8,7 +8,8 @@ its model, read-only. Actuation models: Hill muscles (MuJoCo), McKibben PAMs
 (``pam_static_force`` and pressure dynamics in C++), position servos, torque
 motors; every command passes a dead time. ``ConfigurationCheck(plant)``
 poses a copy of the nominal model at a joint configuration (collisions,
-marker poses) without touching the plant.
+marker poses) without touching the plant; ``SiteKinematics(plant, site)``
+gives a site's position and Jacobian on such a copy (forward kinematics).
 """
 from ._core.sim import (  # noqa: F401
     ConfigurationCheck,
@@ -21,6 +22,7 @@ from ._core.sim import (  # noqa: F401
     Plant,
     PlantDescription,
     SensorNoise,
+    SiteKinematics,
     add_model_dir,
     find_model,
     model_search_path,
@@ -41,6 +43,7 @@ __all__ = [
     "Plant",
     "PlantDescription",
     "SensorNoise",
+    "SiteKinematics",
     "add_model_dir",
     "find_model",
     "model_search_path",

@@ -350,3 +350,32 @@ def test_equality_constraints_release_and_restore():
         plant.set_equality_active("glue", True)
     with pytest.raises(ValueError, match="known: none"):
         sim.Plant("arm2_muscle4").equality_active("grasp")
+
+
+def test_site_kinematics_matches_the_plant_and_finite_differences():
+    plant = sim.Plant("arm4_reach")
+    kin = sim.SiteKinematics(plant, "grasp_center")
+    q = np.array([0.6, 0.3, -0.4, 1.1])
+    x, J = kin.jacobian(q)
+    assert J.shape == (3, 4)
+    h = 1e-6
+    fd = np.column_stack([(kin.position(q + h * e) - kin.position(q - h * e)) / (2 * h) for e in np.eye(4)])
+    np.testing.assert_allclose(J, fd, atol=1e-7)
+    plant.set_joint_positions(q)
+    np.testing.assert_allclose(plant.site_position("grasp_center"), x, atol=1e-12)
+    with pytest.raises(ValueError, match="joint_positions"):
+        kin.position(np.zeros(3))
+    with pytest.raises(ValueError, match="grasp_center"):
+        sim.SiteKinematics(plant, "nope")
+
+
+def test_plant_scene_queries_name_what_they_read():
+    plant = sim.Plant("arm4_reach")
+    for _ in range(5):
+        plant.step(plant.home_command)
+    pos, quat = plant.body_pose("chess_piece")
+    np.testing.assert_allclose(pos[:2], [0.26, 0.0], atol=1e-3)
+    assert quat[0] > 0.999
+    assert ("table_top", "piece_foot") in plant.contact_pairs()
+    with pytest.raises(ValueError, match="chess_piece"):
+        plant.body_pose("nope")

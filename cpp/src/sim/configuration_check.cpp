@@ -7,14 +7,6 @@
 #include "myoctl/sim/mujoco_frames.h"
 
 namespace myoctl::sim {
-namespace {
-
-std::string geom_name(const mjModel& m, int g) {
-  const char* n = mj_id2name(&m, mjOBJ_GEOM, g);
-  return n != nullptr && n[0] != '\0' ? std::string(n) : "geom " + std::to_string(g);
-}
-
-}  // namespace
 
 ConfigurationCheck::ConfigurationCheck(const Plant& plant)
     : model_(load_mjcf(plant.model_path())),
@@ -35,17 +27,7 @@ ConfigurationCheck::ConfigurationCheck(const Plant& plant)
   home_contacts_ = contacts_now();
 }
 
-std::vector<std::pair<int, int>> ConfigurationCheck::contacts_now() const {
-  std::vector<std::pair<int, int>> out;
-  const mjData& d = *data_;
-  for (int c = 0; c < d.ncon; ++c) {
-    const int a = d.contact[c].geom1, b = d.contact[c].geom2;
-    out.emplace_back(std::min(a, b), std::max(a, b));
-  }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
-}
+std::vector<std::pair<int, int>> ConfigurationCheck::contacts_now() const { return contact_geom_pairs(*data_); }
 
 ConfigurationReport ConfigurationCheck::check(const VectorRef& joint_positions) {
   check_size("joint_positions", joint_positions.size(), n_joints());
@@ -66,7 +48,7 @@ ConfigurationReport ConfigurationCheck::check(const VectorRef& joint_positions) 
   ConfigurationReport report;
   for (const auto& pair : contacts_now()) {
     if (std::binary_search(home_contacts_.begin(), home_contacts_.end(), pair)) continue;
-    report.contacts.emplace_back(geom_name(m, pair.first), geom_name(m, pair.second));
+    report.contacts.emplace_back(geom_label(m, pair.first), geom_label(m, pair.second));
   }
   const Index nm = static_cast<Index>(marker_sites_.size());
   report.marker_positions.resize(nm, 3);

@@ -314,6 +314,32 @@ int Plant::equality_id(const std::string& name) const {
   throw_argument_error("name", "no equality constraint '" + name + "'; known: " + (known.empty() ? "none" : known));
 }
 
+int Plant::site_id(const std::string& name) const {
+  const int s = mj_name2id(model_.get(), mjOBJ_SITE, name.c_str());
+  if (s >= 0) return s;
+  std::string known;
+  for (int i = 0; i < model_->nsite; ++i) known += (known.empty() ? "" : ", ") + name_of(*model_, mjOBJ_SITE, i);
+  throw_argument_error("site", "no site '" + name + "'; known: " + (known.empty() ? "none" : known));
+}
+
+Vector Plant::site_position(const std::string& site) const {
+  const int s = site_id(site);
+  return Eigen::Map<const Vector>(data_->site_xpos + 3 * s, 3);
+}
+
+std::pair<Vector, Vector> Plant::body_pose(const std::string& body) const {
+  const int b = body_id(body);
+  Vector quat = Eigen::Map<const Vector>(data_->xquat + 4 * b, 4);
+  if (quat[0] < 0) quat = -quat;
+  return {Eigen::Map<const Vector>(data_->xpos + 3 * b, 3), quat};
+}
+
+std::vector<std::pair<std::string, std::string>> Plant::contact_pairs() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [a, b] : contact_geom_pairs(*data_)) out.emplace_back(geom_label(*model_, a), geom_label(*model_, b));
+  return out;
+}
+
 int Plant::body_id(const std::string& name) const {
   const int b = mj_name2id(model_.get(), mjOBJ_BODY, name.c_str());
   if (b > 0) return b;  // 0 is the world, which cannot move

@@ -30,14 +30,27 @@ Vector random_command(const Plant& p, Rng& rng) {
 
 // The workspace measurement the models' comments state: from home, 40
 // random commands (seed 0), each held 0.5 s; the extent (max - min per axis)
-// of the workspace marker at the end of each hold.
+// of the workspace marker at the end of each hold. A hold that ends with the
+// robot touching its scene (a contact not there at rest, e.g. the hand caught
+// in arm4_reach's box) measures the obstacle, not the arm: it is not counted
+// and the robot goes back home.
 Vector measured_workspace(Plant& p) {
   Rng rng(0);
   const int hold = std::max(1, static_cast<int>(std::lround(0.5 / p.control_dt())));
+  for (int k = 0; k < hold; ++k) p.step(p.home_command());
+  const auto at_rest = p.contact_pairs();
   Vector lo = Vector::Constant(3, INFINITY), hi = Vector::Constant(3, -INFINITY);
   for (int n = 0; n < 40; ++n) {
     const Vector u = random_command(p, rng);
     for (int k = 0; k < hold; ++k) p.step(u);
+    bool touches = false;
+    for (const auto& pair : p.contact_pairs()) {
+      touches |= std::find(at_rest.begin(), at_rest.end(), pair) == at_rest.end();
+    }
+    if (touches) {
+      p.home();
+      continue;
+    }
     const Vector x = p.ground_truth().marker_positions.row(p.workspace_marker()).transpose();
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);

@@ -9,4 +9,5 @@ list(APPEND MYOCTL_CPP_TESTS
   cpp/sim/test_plant.cpp
   cpp/sim/test_plant_description.cpp
   cpp/sim/test_sim_parts.cpp
+  cpp/sim/test_site_kinematics.cpp
 )

@@ -38,6 +38,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "myoctl/core/rng.h"
@@ -230,6 +231,14 @@ class Plant {
   // constraint and listing the model's when there is none of that name.
   void set_equality_active(const std::string& name, bool active);
   bool equality_active(const std::string& name) const;
+  // The live scene, for evaluating an experiment (ground truth: a learner
+  // must not see it). World position (3, m) of a site; world pose of a body:
+  // position (3, m) and orientation (4, w x y z, w >= 0). An unknown name
+  // raises std::invalid_argument listing the model's.
+  Vector site_position(const std::string& site) const;
+  std::pair<Vector, Vector> body_pose(const std::string& body) const;
+  // The geom name pairs in contact now (each pair once, MuJoCo's geom order).
+  std::vector<std::pair<std::string, std::string>> contact_pairs() const;
   // Releases every joint, removes every body offset, restores the payload
   // and every equality constraint's activity as the model states it.
   void clear_faults();
@@ -258,6 +267,7 @@ class Plant {
   int joint_id(const std::string& name) const;
   int body_id(const std::string& name) const;
   int equality_id(const std::string& name) const;
+  int site_id(const std::string& name) const;
 
   // The MJCF file a plant loads (find_model's answer).
   struct ModelFile {

@@ -73,7 +73,7 @@
       <geom name="box_wall_nx" class="scene" type="box" pos="-0.053 0 0.03" size="0.003 0.055 0.03" rgba="0.2 0.4 0.7 1"/>
       <geom name="box_wall_py" class="scene" type="box" pos="0 0.053 0.03" size="0.055 0.003 0.03" rgba="0.2 0.4 0.7 1"/>
       <geom name="box_wall_ny" class="scene" type="box" pos="0 -0.053 0.03" size="0.055 0.003 0.03" rgba="0.2 0.4 0.7 1"/>
-      <site name="target_box" pos="0 0 0.09" size="0.012" rgba="0.2 0.4 0.9 1"/>
+      <site name="target_box" pos="0 0 0.12" size="0.012" rgba="0.2 0.4 0.9 1"/>
     </body>
     <!-- chess piece (a king) standing on the table -->
     <body name="chess_piece" pos="0.26 0 0.40">

@@ -8,7 +8,7 @@ framework refuses to run it rather than pretending.
 from __future__ import annotations
 
 from .base import Claim, Experiment, Flag
-from . import body_scheme, inverse_dynamics, muscle_sweep, pam_vrc, tracking
+from . import body_scheme, ds_reaching, inverse_dynamics, muscle_sweep, pam_vrc, tracking
 
 EXPERIMENTS: tuple[Experiment, ...] = (
     muscle_sweep.EXPERIMENT,
@@ -16,8 +16,7 @@ EXPERIMENTS: tuple[Experiment, ...] = (
     pam_vrc.EXPERIMENT,
     body_scheme.EXPERIMENT,
     inverse_dynamics.EXPERIMENT,
-    Experiment("ds_reaching", "Hersch et al.: GMM/GMR dynamical-system modulation, reaching success from new "
-                              "start positions", pending="not yet: issue 18"),
+    ds_reaching.EXPERIMENT,
 )
 
 __all__ = ["EXPERIMENTS", "Experiment", "Claim", "Flag", "get"]

@@ -76,7 +76,7 @@ TEST(PlantScene, BodyPoseSitePositionAndContacts) {
   EXPECT_NEAR(pos[1], 0.0, 1e-3);
   EXPECT_NEAR(pos[2], 0.40, 2e-3);
   EXPECT_NEAR(quat[0], 1.0, 1e-6);
-  EXPECT_NEAR(plant.site_position("target_box")[2], 0.49, 1e-9);
+  EXPECT_NEAR(plant.site_position("target_box")[2], 0.52, 1e-9);
   // After a few steps it rests on the table top (it settles onto it).
   for (int k = 0; k < 5; ++k) plant.step(plant.home_command());
   bool on_table = false;

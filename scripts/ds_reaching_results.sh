@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Regenerates docs/results/ds_reaching (the README's ds_reaching table and
+# figures) from the code at HEAD. Seeds 1-10 are held out: the settings
+# (controller.time_scale, teacher.clearance_m, the start grid) were chosen on
+# seed 0, whose time-scale sweep is kept as tuning_time_scale_*. About 35 min
+# on this project's 2-core machine with 2 workers. Then:
+#   myoctl report docs/results --out /tmp/report.html --readme README.md
+set -euo pipefail
+cd "$(dirname "$0")/.."
+M=${MYOCTL:-.venv/bin/myoctl}
+D=docs/results/ds_reaching
+W="--workers ${WORKERS:-2}"
+rm -rf "$D"
+mkdir -p "$D"
+for p in box grasp box_moved; do
+  $M sweep ds_reaching --preset $p --seeds 10 --first-seed 1 $W --out $D/$p
+  $M run ds_reaching --preset $p --seed 1 --out $D/${p}_seed1 --no-progress
+done
+for p in box grasp; do
+  $M sweep ds_reaching --preset $p --grid controller.time_scale=4,8,12 --seeds 1 --first-seed 0 $W \
+    --out $D/tuning_time_scale_$p
+done

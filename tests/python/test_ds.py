@@ -160,3 +160,22 @@ def test_acceleration_task_model_integrates_one_step():
     np.testing.assert_allclose(model.velocity(0.0, q, qd), qd + (-0.02 * q - 0.3 * qd), atol=1e-6)
     with pytest.raises(ValueError, match="joint: a velocity model"):
         ds.TaskModel(joint, ds.TaskModelKind.VELOCITY, 2)
+
+
+def test_em_does_not_depend_on_the_units_of_each_dimension():
+    # Time in steps beside velocities in m per step: a dimension whose spread is tiny next to another's is
+    # still data. The fit in other units is the same fit (weights, responsibilities; the log-likelihood
+    # shifted by N sum log s). Before the fix, dimensions with 1e-6 of the largest variance were taken as
+    # constant, and EM collapsed onto one component.
+    rng = np.random.default_rng(0)
+    t = np.tile(np.arange(200.0), 5)
+    v = np.column_stack([np.sin(t / 30.0), np.cos(t / 50.0)]) * 1e-4 + rng.normal(0, 1e-6, (len(t), 2))
+    X = np.column_stack([t, v])
+    s = np.array([1e-2, 1e4, 1e4])  # X * s: all three of unit order
+    cfg = ds.GaussianMixtureConfig(n_components=4, seed=1)
+    a, b = ds.fit_gaussian_mixture(X, cfg), ds.fit_gaussian_mixture(X * s, cfg)
+    np.testing.assert_allclose(a.weights, b.weights, atol=1e-6)
+    assert a.weights.min() > 0.05
+    np.testing.assert_allclose(a.responsibilities(X), b.responsibilities(X * s), atol=1e-6)
+    np.testing.assert_allclose(a.log_likelihood(X) - len(X) * np.log(s).sum(), b.log_likelihood(X * s),
+                               rtol=1e-7)

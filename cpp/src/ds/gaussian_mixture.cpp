@@ -19,8 +19,11 @@ namespace myoctl::ds {
 namespace {
 
 constexpr double kLog2Pi = 1.8378770664093454836;
-// A dimension with no variance gets this fraction of the largest one as its
-// scale (for the floor and the k-means++ distances).
+// A dimension with no variance at all (a constant column) gets this fraction
+// of the largest one as its scale (for the floor and the k-means++
+// distances). Only exactly constant ones: a dimension whose spread is merely
+// small next to another's (velocities in m per step beside time in steps) is
+// data, scaled by its own spread.
 constexpr double kZeroVarianceScale = 1e-6;
 // A component whose weight falls below this many samples keeps its mean (its
 // weighted mean would be 0 / 0).
@@ -45,7 +48,7 @@ Vector dimension_scales(const MatrixRef& X) {
   if (!var.allFinite()) throw_argument_error("X", "values too large: their squares overflow");
   const double top = var.maxCoeff();
   if (!(top > 0.0)) throw_argument_error("X", "all " + std::to_string(X.rows()) + " rows are equal: a mixture needs spread");
-  return var.cwiseMax(kZeroVarianceScale * top);
+  return var.unaryExpr([&](double v) { return v > 0.0 ? v : kZeroVarianceScale * top; });
 }
 
 Index distinct_rows(const MatrixRef& X) {
@@ -112,7 +115,7 @@ std::vector<Index> kmeans_labels(const Matrix& Z, Index K, Index iterations, Rng
 // One EM run from a responsibility matrix R (N x K).
 class EmRun {
  public:
-  EmRun(const MatrixRef& X, const Vector& psi_diag, Index K) : X_(X), psi_(psi_diag), K_(K), D_(X.cols()) {
+  EmRun(const Matrix& X, const Vector& psi_diag, Index K) : X_(X), psi_(psi_diag), K_(K), D_(X.cols()) {
     weights_.resize(K_);
     means_ = Matrix::Zero(K_, D_);
     covariances_.assign(static_cast<std::size_t>(K_), Matrix::Identity(D_, D_));
@@ -156,13 +159,26 @@ class EmRun {
   }
 
  private:
-  const MatrixRef& X_;
+  const Matrix& X_;  // the scaled rows (fit_gaussian_mixture's Z), which outlive the run
   const Vector& psi_;
   Index K_, D_;
   Vector weights_;
   Matrix means_;
   std::vector<Matrix> covariances_;
 };
+
+// The mixture fitted to Z = (X - centre) / scale, in the units of X.
+GaussianMixture in_data_units(const GaussianMixture& z_model, const Vector& centre, const Vector& scale) {
+  const Index K = z_model.n_components();
+  Matrix means = z_model.means();
+  std::vector<Matrix> covariances;
+  covariances.reserve(static_cast<std::size_t>(K));
+  for (Index k = 0; k < K; ++k) {
+    means.row(k) = (means.row(k).array() * scale.transpose().array()).matrix() + centre.transpose();
+    covariances.push_back(scale.asDiagonal() * z_model.covariance(k) * scale.asDiagonal());
+  }
+  return GaussianMixture(z_model.weights(), means, covariances);
+}
 
 }  // namespace
 
@@ -355,9 +371,20 @@ GaussianMixture fit_gaussian_mixture(const MatrixRef& X, const GaussianMixtureCo
   if (K > N) {
     throw_argument_error("n_components", std::to_string(K) + " components for " + std::to_string(N) + " rows of X");
   }
+  // EM runs on the rows scaled to unit variance per dimension, Z = (X - m) / s,
+  // and the model is mapped back (mean m + s mu_z, covariance S Sigma_z S):
+  // the same fit (EM and the floor are affine-equivariant: the floor is
+  // Psi = floor (N / K) var in X, floor (N / K) in Z; the log-likelihoods
+  // differ by the constant N sum log s), but well conditioned when the
+  // dimensions' scales differ by orders of magnitude (time in steps against
+  // velocities in m per step: in X units the Cholesky factors lost the
+  // small dimensions and EM collapsed onto one component).
   const Vector var = dimension_scales(X);
-  const Vector psi = config.covariance_floor * (static_cast<double>(N) / static_cast<double>(K)) * var;
-  const Matrix Z = (X.rowwise() - X.colwise().mean()).array().rowwise() / var.transpose().array().sqrt();
+  const Vector scale = var.array().sqrt();
+  const Vector centre = X.colwise().mean().transpose();
+  const Matrix Z = (X.rowwise() - centre.transpose()).array().rowwise() / scale.transpose().array();
+  const Vector psi = Vector::Constant(X.cols(), config.covariance_floor * (static_cast<double>(N) / static_cast<double>(K)));
+  const double log_jacobian = static_cast<double>(N) * scale.array().log().sum();
 
   Rng rng(config.seed);
   std::optional<GaussianMixture> best;
@@ -366,7 +393,7 @@ GaussianMixture fit_gaussian_mixture(const MatrixRef& X, const GaussianMixtureCo
     const std::vector<Index> labels = kmeans_labels(Z, K, config.kmeans_iterations, rng);
     Matrix R = Matrix::Zero(N, K);
     for (Index n = 0; n < N; ++n) R(n, labels[static_cast<std::size_t>(n)]) = 1.0;
-    EmRun em(X, psi, K);
+    EmRun em(Z, psi, K);
     std::vector<double> history;
     bool converged = false;
     em.maximise(R);
@@ -388,9 +415,10 @@ GaussianMixture fit_gaussian_mixture(const MatrixRef& X, const GaussianMixtureCo
     if (!std::isfinite(objective)) throw std::runtime_error("fit_gaussian_mixture: EM reached a non-finite objective");
     if (!best || objective > best_objective) {
       best_objective = objective;
-      model.history_ = std::move(history);
-      model.converged_ = converged;
-      best = std::move(model);
+      best = in_data_units(model, centre, scale);
+      for (double& h : history) h -= log_jacobian;
+      best->history_ = std::move(history);
+      best->converged_ = converged;
     }
   }
   return std::move(*best);

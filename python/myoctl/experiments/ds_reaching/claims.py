@@ -3,9 +3,11 @@ from __future__ import annotations
 
 from ..base import Claim
 
-# Fig. 8: successes from new start positions (the paper's counts).
+# Fig. 8: successes from new start positions (the paper's counts) and the rates as the paper states them.
 PAPER_SUCCESSES = {("box", "velocity"): (22, 24), ("box", "acceleration"): (24, 24),
                    ("grasp", "velocity"): (5, 21), ("grasp", "acceleration"): (18, 21)}
+PAPER_PERCENT = {("box", "velocity"): 91, ("box", "acceleration"): 100, ("grasp", "velocity"): 24,
+                 ("grasp", "acceleration"): 86}
 
 _SUCCESS_NOTE = ("successes over the start grid (24 box / 21 grasp starts spread by farthest-point sampling over "
                  "the reachable table, 4 cm above it), judged in the simulator: box = the released object ends "
@@ -26,7 +28,7 @@ def _success_claims() -> tuple:
         else:
             relation, statement = "<=", (f"Fig. 7-8, {_TASK[task]}: the velocity model fails from most starts "
                                          f"({k} of {n} succeed)")
-        out.append(Claim(f"{task}_{model}_success", statement, f"{k}/{n} = {100 * k / n:.0f} %",
+        out.append(Claim(f"{task}_{model}_success", statement, f"{k}/{n} = {PAPER_PERCENT[(task, model)]} %",
                          f"{model}_success_rate", relation, k / n, where={"task": task, "preset": task},
                          protocol=_SUCCESS_NOTE, unit="success rate",
                          also=(f"{model}_successes", "starts", 1)))
@@ -39,7 +41,7 @@ def _success_claims() -> tuple:
                                           "re-plans online and still puts the object into the box",
                      "succeeds (one example)", "acceleration_success_rate", ">=", 0.9,
                      where={"preset": "box_moved"},
-                     protocol="the box moved 6 cm in y at step 60 of every reproduction, the target read every "
+                     protocol="the box moved 6 cm to the right (-y, away from the starts) at step 60 of every reproduction, the target read every "
                               "step; 'still succeeds' read as from at least 90 % of the starts (ours); "
                               + _SUCCESS_NOTE, unit="success rate", also=("acceleration_successes", "starts", 1)))
     return tuple(out)

@@ -72,13 +72,13 @@ class ControllerConfig(Config):
     alpha: float = setting(0.12, range="(0, 1]", doc="Eq. 5 damping gain per step (paper 0.12)")
     beta: float = setting(0.06, range="(0, 10]", doc="Eq. 5 stiffness over alpha per step (paper 0.06)")
     alpha_gamma: float = setting(0.06, range="(0, 1]", doc="Eq. 6 gain per step (paper 0.06)")
-    time_scale: float = setting(8.0, unit="control steps", range="(0, 100]",
+    time_scale: float = setting(12.0, unit="control steps", range="(0, 100]",
                                 doc="control steps one step of the paper's constants spans (alpha / s, beta / s, "
                                     "alpha_gamma / s: the same dynamics, slower). The paper does not state the time "
-                                    "unit of its constants; read per control step (1) gamma has fallen to 0.2 by "
-                                    "step 100 of a 500-step motion, and the attractor, not the task model, makes "
-                                    "most of it. 4 lets gamma reach 0.1 at step 500 ((1 + u) exp(-u) = 0.1 at "
-                                    "u = 500 alpha_gamma / (2 s)), a rule, not a fit")
+                                    "unit of its constants; read per control step (1), gamma has fallen to 0.2 by "
+                                    "step 100 of a 500-step motion and the attractor, not the task model, makes "
+                                    "most of it. 12 was chosen on seed 0 among 4, 8 and 12 as the value with the "
+                                    "most successes over both tasks and both models (tuning_time_scale_*)")
     steps: int = setting(500, unit="steps", range="[10, 100000]",
                          doc="the time-normalised motion's length (the paper's 500); the velocity model's t runs "
                              "over it")
@@ -100,8 +100,10 @@ class EvaluationConfig(Config):
                                    doc="grasp task: ... or pushed further than this on the table")
     move_box_at_step: int = setting(-1, unit="steps", range="[-1, 100000]",
                                     doc="Fig. 6: the box moves at this step of each reproduction (-1: never)")
-    move_box_by_m: tuple[float, float] = setting((0.0, 0.06), unit="m", range="[-0.3, 0.3]",
-                                                 doc="Fig. 6: the box's move in x and y")
+    move_box_by_m: tuple[float, float] = setting((0.0, -0.06), unit="m", range="[-0.3, 0.3]",
+                                                 doc="Fig. 6: the box's move in x and y (the default: 6 cm to "
+                                                     "the right, away from the starts; moved 6 cm left, toward "
+                                                     "them, the box lands on the hands of the starts beside it)")
 
 
 @dataclass(frozen=True)

@@ -18,8 +18,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
-from scipy.ndimage import gaussian_filter1d
 
 from .scene import BOX_HALF, BOX_WALL_TOP, Scene
 
@@ -65,6 +63,8 @@ def via_point(scene: Scene, start_x: np.ndarray, target: np.ndarray, rng: np.ran
 def hand_path(points: np.ndarray, n: int) -> np.ndarray:
     """n positions along a cubic spline through points (chord-length parameter), with a minimum-jerk
     time profile (at rest at both ends)."""
+    from scipy.interpolate import CubicSpline  # scipy: a recommended dependency, imported when used
+
     chord = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))]
     spline = CubicSpline(chord / chord[-1], points, bc_type="natural")
     s = np.linspace(0.0, 1.0, n)
@@ -100,6 +100,8 @@ def record(scene: Scene, Q: np.ndarray, settle: int) -> tuple[np.ndarray, bool]:
 
 
 def time_normalise(Y: np.ndarray, n: int, sigma: float) -> np.ndarray:
+    from scipy.ndimage import gaussian_filter1d
+
     s_old = np.linspace(0.0, 1.0, len(Y))
     s_new = np.linspace(0.0, 1.0, n)
     out = np.column_stack([np.interp(s_new, s_old, Y[:, j]) for j in range(Y.shape[1])])

@@ -12,7 +12,6 @@ from .model import Models, fit
 from .scene import Scene, fork_axes, grasp_pose, start_grid
 from .teacher import demonstrate
 
-SHOULDER = np.array([0.0, -0.1, 0.65])  # arm4_reach's base of the arm (body upper_arm)
 
 
 def demonstrations(scene: Scene, rng: np.random.Generator) -> list:
@@ -49,10 +48,11 @@ def demonstrations(scene: Scene, rng: np.random.Generator) -> list:
     return demos
 
 
-def modulation(cfg: DsReachingConfig, demos, gamma0: float = 1.0) -> ds.ReachingModulation:
-    """W_theta_bar = the mean base-to-end-effector distance (the paper), W_x_bar = 1; the paper's constants
+def modulation(cfg: DsReachingConfig, demos, base: np.ndarray, gamma0: float = 1.0) -> ds.ReachingModulation:
+    """W_theta_bar = the mean distance from base (the arm's base, m) to the end effector over the
+    demonstrations (the paper), W_x_bar = 1; the paper's constants
     over controller.time_scale control steps. gamma0 = 0: the attractor alone (the baseline)."""
-    reach = float(np.mean([np.linalg.norm(d.x - SHOULDER, axis=1).mean() for d in demos]))
+    reach = float(np.mean([np.linalg.norm(d.x - base, axis=1).mean() for d in demos]))
     c = cfg.controller
     s = c.time_scale
     return ds.ReachingModulation(np.full(4, reach), np.ones(3),
@@ -106,8 +106,9 @@ def run(cfg: DsReachingConfig, seed: int = 0, hooks: dict | None = None) -> dict
     demos = demonstrations(scene, rng)
     t_demo = time.perf_counter() - t0
     models = fit(cfg, demos, seed)
-    mods = {kind: modulation(cfg, demos) for kind in MODELS}
-    mods["attractor"] = modulation(cfg, demos, gamma0=0.0)
+    base = np.asarray(scene.plant.body_pose("upper_arm")[0], float)  # the shoulder, fixed to the world
+    mods = {kind: modulation(cfg, demos, base) for kind in MODELS}
+    mods["attractor"] = modulation(cfg, demos, base, gamma0=0.0)
     scene.restore()
     starts = start_grid(scene, cfg.evaluation.starts)
     e = cfg.evaluation

@@ -333,9 +333,10 @@ def sliding_window(n, updates, rng):
            "paced": {"period_s": PACED_PERIOD_S, "updates": PACED_UPDATES, "refactor_lag": PACED_LAG},
            "scenarios": SLIDING_SCENARIOS, "results": {}}
     # The jitter floor: a fixed rank-one update of an N×N matrix, paced as the rows below.
-    ref = _bench.time_rank_one(n, min(updates, PACED_UPDATES), PACED_PERIOD_S)
+    ref = _bench.time_rank_one(n, min(updates, PACED_UPDATES), PACED_PERIOD_S, thread_cpu=True)
     out["reference"] = {"what": "fixed symmetric rank-one update of an N×N matrix, paced as the paced rows",
-                        "period_s": PACED_PERIOD_S, "updates": int(ref.size), "update": percentiles(ref)}
+                        "period_s": PACED_PERIOD_S, "updates": int(ref.shape[0]), "update": percentiles(ref[:, 0]),
+                        "update_thread_cpu": percentiles(ref[:, 1])}
     for name, sc in SLIDING_SCENARIOS.items():
         k = gp.SEKernel(np.full(sc["D"], sc["lengthscale"]), SIGNAL_VAR, sc["noise_var"])
         X, Y = trajectory(n + updates, sc["D"], sc["M"], rng)
@@ -347,13 +348,17 @@ def sliding_window(n, updates, rng):
             g = gp.IncrementalGP(k, max_points=n, n_outputs=sc["M"], mode=mode, drop="oldest", refactor_lag=lag)
             _bench.time_update(g, X[:n], Y[:n])
             before = (g.n_refactors, g.n_check_refactors, g.n_schur_clamps)
-            t = _bench.time_update(g, X[n:n + count], Y[n:n + count], period)
+            t, cpu = _bench.time_update(g, X[n:n + count], Y[n:n + count], period, thread_cpu=True).T
             em, ev = rel_errors(k, g, queries)
             slowest = np.argsort(t)[::-1][:5]
             key = f"{name}/{mode}" + (f"/paced/lag{lag}" if period else "")
             out["results"][key] = {
                 "refactor_lag": lag, "period_s": period, "updates": count,
                 "update": percentiles(t),
+                # The same calls' thread-CPU time: their own cost without the
+                # time the thread was preempted (the VM's jitter, see the
+                # reference row) or waited for the worker (refactor_wait_s).
+                "update_thread_cpu": percentiles(cpu),
                 "slowest": [{"update": int(i), "ms": float(1e3 * t[i])} for i in slowest],
                 "refactors": g.n_refactors - before[0], "check_refactors": g.n_check_refactors - before[1],
                 "schur_clamps": g.n_schur_clamps - before[2],
@@ -366,14 +371,18 @@ def print_sliding(sw):
     print(f"\nSliding window, N = {sw['N']} (add one, drop the oldest), refactor_every = {sw['refactor_every']}; "
           f"paced rows: a {1e3 * sw['paced']['period_s']:g} ms control loop: ms per update; drift vs a fresh exact "
           f"GP on the final window")
-    u = sw["reference"]["update"]
-    print(f"  {'machine jitter (rank-one, paced)':>32} ({sw['reference']['updates']:>5} steps): median {u['median_ms']:.3f} "
-          f"p99 {u['p99_ms']:.3f} p99.9 {u['p999_ms']:.3f} max {u['max_ms']:.1f} (max/median {u['max_over_median']:.0f})")
+    def line(u):
+        return (f"median {u['median_ms']:.3f} p99 {u['p99_ms']:.3f} p99.9 {u['p999_ms']:.3f} max {u['max_ms']:.1f} "
+                f"(max/median {u['max_over_median']:.1f})")
+
+    r = sw["reference"]
+    print(f"  {'machine jitter (rank-one, paced)':>32} ({r['updates']:>5} steps): wall {line(r['update'])}; "
+          f"thread CPU {line(r['update_thread_cpu'])}")
     for name, r in sw["results"].items():
-        u, f = r["update"], r["final_window"]
-        print(f"  {name:>32} ({r['updates']:>5} updates): median {u['median_ms']:.3f} p99 {u['p99_ms']:.3f} p99.9 {u['p999_ms']:.3f} "
-              f"max {u['max_ms']:.1f} (max/median {u['max_over_median']:.0f}); refactors {r['refactors']} "
-              f"(check {r['check_refactors']}); mean {f['mean_rel_err']:.1e} var {f['var_rel_err']:.1e}")
+        f = r["final_window"]
+        print(f"  {name:>32} ({r['updates']:>5} updates): wall {line(r['update'])}; thread CPU "
+              f"{line(r['update_thread_cpu'])}; refactors {r['refactors']} (check {r['check_refactors']}), waited "
+              f"{r['refactor_wait_s']:.3f} s; mean {f['mean_rel_err']:.1e} var {f['var_rel_err']:.1e}")
 
 
 def print_table(result):

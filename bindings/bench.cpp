@@ -6,6 +6,7 @@
 // first, so their types are known here).
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <thread>
 
 #include "bindings.h"
@@ -24,22 +25,52 @@ namespace {
 using namespace myoctl::gp;
 using namespace pybind11::literals;
 
+// CPU seconds this thread has run (CLOCK_THREAD_CPUTIME_ID). A call's
+// thread-CPU time is its wall time without the time the thread was not
+// running: on a shared 2-core VM a preemption adds milliseconds to the wall
+// time of any call, which says nothing about the call's own worst case. It
+// does not count a wait either (a blocking refactor's wait on its worker):
+// the benchmark reports those separately (refactor_wait_s).
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // Seconds of timed(x_i, y_i) for each row pair of X and Y, each followed by
-// an untimed after(); the GIL is released throughout.
+// an untimed after(); the GIL is released throughout. Column 0: wall time;
+// with thread_cpu, column 1: the call's thread-CPU time.
 template <class Timed, class After>
-Vector time_rows(const MatrixRef& X, const MatrixRef& Y, Timed timed, After after) {
+Matrix time_rows(const MatrixRef& X, const MatrixRef& Y, Timed timed, After after, bool thread_cpu = false) {
   check_shape("Y", Y, X.rows(), -1);
-  Vector t(X.rows()), x(X.cols()), y(Y.cols());
+  Matrix t(X.rows(), thread_cpu ? 2 : 1);
+  Vector x(X.cols()), y(Y.cols());
   py::gil_scoped_release release;
   for (Index i = 0; i < X.rows(); ++i) {
     x = X.row(i).transpose();
     y = Y.row(i).transpose();
+    const double cpu0 = thread_cpu ? thread_cpu_seconds() : 0.0;
     Timer timer;
     timed(x, y);
-    t[i] = timer.seconds();
+    t(i, 0) = timer.seconds();
+    if (thread_cpu) t(i, 1) = thread_cpu_seconds() - cpu0;
     after();
   }
   return t;
+}
+
+// time_rows' result as Python sees it: (n,) wall seconds, or (n, 2) wall and
+// thread-CPU seconds.
+py::array_t<double> as_times(const Matrix& t) {
+  if (t.cols() == 1) {
+    py::array_t<double> out(t.rows());
+    std::copy(t.data(), t.data() + t.rows(), out.mutable_data());
+    return out;
+  }
+  py::array_t<double> out({t.rows(), t.cols()});
+  for (Index i = 0; i < t.rows(); ++i)
+    for (Index j = 0; j < t.cols(); ++j) out.mutable_at(i, j) = t(i, j);
+  return out;
 }
 
 // The untimed after() of a paced loop: call i starts at start + i * period
@@ -111,25 +142,26 @@ void bind_gp_timing(py::module_& m) {
   m.def(
       "time_add",
       [](IncrementalGP& g, const MatrixRef& X, const MatrixRef& Y) {
-        return time_rows(X, Y, [&g](const Vector& x, const Vector& y) { g.add(x, y); },
-                         [&g] { g.remove(g.size() - 1); });
+        return as_times(time_rows(X, Y, [&g](const Vector& x, const Vector& y) { g.add(x, y); },
+                                  [&g] { g.remove(g.size() - 1); }));
       },
       "gp"_a, "X"_a, "Y"_a, "Seconds of each add() (each followed by an untimed remove of the new slot).");
 
   m.def(
       "time_update",
-      [](OnlineRegressor& model, const MatrixRef& X, const MatrixRef& Y, double period_s) {
+      [](OnlineRegressor& model, const MatrixRef& X, const MatrixRef& Y, double period_s, bool thread_cpu) {
         check_non_negative("period_s", period_s);
-        return time_rows(X, Y, [&model](const Vector& x, const Vector& y) { model.update(x, y); },
-                         Pacer(period_s));
+        return as_times(time_rows(X, Y, [&model](const Vector& x, const Vector& y) { model.update(x, y); },
+                                  Pacer(period_s), thread_cpu));
       },
-      "model"_a, "X"_a, "Y"_a, "period_s"_a = 0.0,
+      "model"_a, "X"_a, "Y"_a, "period_s"_a = 0.0, "thread_cpu"_a = false,
       "Seconds of each update() (for a full IncrementalGP: a replace); period_s > 0 paces the calls as a control "
-      "loop of that period (s).");
+      "loop of that period (s). thread_cpu=True: an (n, 2) array, wall and thread-CPU seconds (the call's cost "
+      "without the time its thread was preempted).");
 
   m.def(
       "time_rank_one",
-      [](Index n, Index count, double period_s) {
+      [](Index n, Index count, double period_s, bool thread_cpu) {
         check_at_least("n", n, 1);
         check_at_least("count", count, 1);
         check_non_negative("period_s", period_s);
@@ -140,15 +172,15 @@ void bind_gp_timing(py::module_& m) {
         Matrix Q = Matrix::Identity(n, n);
         const Vector v = Vector::Constant(n, 1e-3);
         const Matrix none(count, 0);  // count timed calls without data
-        Vector t = time_rows(none, none, [&](const Vector&, const Vector&) {
+        Matrix t = time_rows(none, none, [&](const Vector&, const Vector&) {
           Q.selfadjointView<Eigen::Lower>().rankUpdate(v, -1e-9);
-        }, Pacer(period_s));
-        t[0] += 0.0 * Q(n - 1, 0);
-        return t;
+        }, Pacer(period_s), thread_cpu);
+        t(0, 0) += 0.0 * Q(n - 1, 0);
+        return as_times(t);
       },
-      "n"_a, "count"_a, "period_s"_a = 0.0,
+      "n"_a, "count"_a, "period_s"_a = 0.0, "thread_cpu"_a = false,
       "Seconds of each of `count` fixed rank-one updates of an n×n matrix, paced by period_s as time_update: the "
-      "machine's jitter floor for an O(n²) step.");
+      "machine's jitter floor for an O(n²) step; thread_cpu as time_update.");
 
   m.def("time_predict", &time_predictions<OnlineRegressor>, "model"_a, "X"_a, "with_variance"_a = true,
         "Seconds of each allocation-free prediction: predict_into (mean and variance), or predict_mean_into with "

@@ -340,6 +340,21 @@ def test_benchmark_module_is_apart_from_the_production_module():
         _bench.time_predict(model, np.zeros((2, 4)))
 
 
+def test_benchmark_thread_cpu_clock_is_the_calls_own_time():
+    # thread_cpu=True adds each call's thread-CPU time beside its wall time:
+    # never more than the wall time (it leaves out preemption), and not zero.
+    _bench = pytest.importorskip("myoctl._bench", reason="the benchmark module is built into the build tree only")
+    wall = _bench.time_rank_one(200, 50)
+    assert wall.shape == (50,)
+    t = _bench.time_rank_one(200, 50, 0.001, thread_cpu=True)
+    assert t.shape == (50, 2) and np.all(t > 0)
+    assert np.all(t[:, 1] <= t[:, 0] + 2e-5)  # the two clocks' reads are a few us apart
+    model = gp.IncrementalGP(gp.SEKernel([0.6] * 3, 1.0, 0.01), 40)
+    X, Y = smooth_data(60, 3, 1, 27)
+    u = _bench.time_update(model, X, Y, thread_cpu=True)
+    assert u.shape == (60, 2) and np.all(u[:, 1] > 0) and np.all(u[:, 1] <= u[:, 0] + 2e-5)
+
+
 def test_benchmark_runs_on_a_short_setting(tmp_path):
     # benchmarks/gp_bench.py --quick, so the benchmark cannot rot.
     import importlib.util
@@ -371,6 +386,8 @@ def test_benchmark_runs_on_a_short_setting(tmp_path):
         assert u["n"] == r["updates"] == (sw["updates"] if r["period_s"] == 0
                                           else min(sw["updates"], sw["paced"]["updates"])), name
         assert 0 < u["median_ms"] <= u["p99_ms"] <= u["p999_ms"] <= u["max_ms"], name
+        c = r["update_thread_cpu"]
+        assert c["n"] == u["n"] and 0 < c["median_ms"] <= c["max_ms"], name
         assert np.isfinite(r["final_window"]["mean_rel_err"]) and np.isfinite(r["final_window"]["var_rel_err"]), name
     ref = sw["reference"]["update"]
     assert ref["n"] == min(sw["updates"], sw["paced"]["updates"]) and 0 < ref["median_ms"] <= ref["max_ms"]

@@ -10,7 +10,8 @@ PAPER_PERCENT = {("box", "velocity"): 91, ("box", "acceleration"): 100, ("grasp"
                  ("grasp", "acceleration"): 86}
 
 _SUCCESS_NOTE = ("successes over the start grid (24 box / 21 grasp starts spread by farthest-point sampling over "
-                 "the reachable table, 4 cm above it), judged in the simulator: box = the released object ends "
+                 "the reachable table, 4 cm above it), judged in the simulator once the motion has ended (gamma < 0.05 "
+                 "and the hand at rest, at most 3000 steps; the paper does not say when it judged): box = the released object ends "
                  "inside the box and neither it nor the arm touched the box before; grasp = the piece between "
                  "thumb and fingers, tilted < 15 deg, moved < 2 cm. Our scripted teacher, our arm4_reach scene; "
                  "the paper's constants (alpha 0.12, beta 0.06, alpha_gamma 0.06) over controller.time_scale "

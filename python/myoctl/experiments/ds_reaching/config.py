@@ -47,6 +47,9 @@ class TeacherConfig(Config):
                                        "x) is approached from the front, any other from above")
     smoothing_steps: float = setting(5.0, unit="steps", range="[0, 100]",
                                      doc="sd of the Gaussian filter on the time-normalised demonstrations")
+    hold_steps: int = setting(200, unit="steps", range="[0, 100000]",
+                              doc="the teacher holds the final posture this long before its own success is "
+                                  "judged (the servos settle within it)")
 
 
 @dataclass(frozen=True)
@@ -82,8 +85,21 @@ class ControllerConfig(Config):
     steps: int = setting(500, unit="steps", range="[10, 100000]",
                          doc="the time-normalised motion's length (the paper's 500); the velocity model's t runs "
                              "over it")
-    settle_steps: int = setting(200, unit="steps", range="[0, 100000]",
-                                doc="steps after the motion's length before success is judged")
+    settle_max_steps: int = setting(2500, unit="steps", range="[0, 100000]",
+                                    doc="after the motion's length the controller runs on until the motion has "
+                                        "ended (gamma below gamma_done, the end effector at rest: rest_step_m), "
+                                        "at most this many steps; success is judged then. The paper does not say "
+                                        "when it judged; with its constants per step gamma is below 0.05 by step "
+                                        "160, within the 500 steps, but slowed by time_scale 12 only by step "
+                                        "1900: judged at a fixed step 700, gamma was still 0.5 and the motion "
+                                        "half done")
+    gamma_done: float = setting(0.05, range="(0, 1)",
+                                doc="the motion has ended once gamma (Eq. 6) is below this and the end effector "
+                                    "is at rest")
+    rest_step_m: float = setting(2e-5, unit="m/step", range="(0, 0.01]",
+                                 doc="at rest: the end effector moved less than this in each of the last "
+                                     "rest_window steps")
+    rest_window: int = setting(20, unit="steps", range="[1, 10000]", doc="see rest_step_m")
     release_steps: int = setting(100, unit="steps", range="[0, 100000]",
                                  doc="box task: steps the released object gets to fall into the box")
 
@@ -127,4 +143,5 @@ PRESETS = {"box": BOX, "grasp": GRASP, "box_moved": BOX_MOVED}
 def quick(cfg: DsReachingConfig) -> DsReachingConfig:
     """A short run: 6 demonstrations, 4 starts, K up to 4."""
     return with_overrides(cfg, {"teacher.demonstrations": 6, "evaluation.starts": 4, "model.max_components": 4,
-                                "model.row_stride": 5, "controller.settle_steps": 50})
+                                "model.row_stride": 5, "controller.settle_max_steps": 100,
+                                "teacher.hold_steps": 50})

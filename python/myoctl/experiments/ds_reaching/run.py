@@ -64,7 +64,9 @@ def reproduce(scene: Scene, models: Models, kind: str, q0: np.ndarray, mod: ds.R
               box_move=None) -> dict:
     """One reproduction from q0 with the task model `kind` ("attractor": none, the spring-damper alone, with
     mod built for gamma0 = 0); the target is read every step (re-planning when the box moves: box_move =
-    (step, (dx, dy)))."""
+    (step, (dx, dy))). After controller.steps it runs on until the motion has ended (gamma below
+    controller.gamma_done and the end effector at rest; at most controller.settle_max_steps more steps);
+    success is judged then."""
     cfg = scene.cfg
     c = cfg.controller
     scene.restore()
@@ -77,7 +79,8 @@ def reproduce(scene: Scene, models: Models, kind: str, q0: np.ndarray, mod: ds.R
     mod.reset()
     touched = False
     X, G, T = [], [], []
-    for k in range(c.steps + c.settle_steps):
+    still = 0  # consecutive steps the end effector moved less than rest_step_m
+    for k in range(c.steps + c.settle_max_steps):
         if box_move is not None and k == box_move[0]:
             scene.move_box(box_move[1])
         target = scene.target()
@@ -93,7 +96,12 @@ def reproduce(scene: Scene, models: Models, kind: str, q0: np.ndarray, mod: ds.R
         X.append(np.asarray(p.site_position(cfg.scene.end_effector), float))
         G.append(mod.gamma)
         T.append(target)
+        still = still + 1 if len(X) > 1 and np.linalg.norm(X[-1] - X[-2]) < c.rest_step_m else 0
+        if k >= c.steps and still >= c.rest_window and mod.gamma < c.gamma_done:
+            break
     out = scene.judge(touched, piece0, hold=theta)
+    out["steps"] = len(X)
+    out["ended"] = bool(still >= c.rest_window and mod.gamma < c.gamma_done)
     out.update({"path": np.array(X), "gamma": np.array(G), "targets": np.array(T)})
     return out
 
@@ -128,10 +136,11 @@ def run(cfg: DsReachingConfig, seed: int = 0, hooks: dict | None = None) -> dict
         for q0 in starts:
             ts = time.perf_counter()
             results.append(reproduce(scene, models, kind, q0, mods[kind], box_move))
-            step_times.append((time.perf_counter() - ts) / (cfg.controller.steps + cfg.controller.settle_steps))
+            step_times.append((time.perf_counter() - ts) / results[-1]["steps"])
         ok = [r["success"] for r in results]
         metrics[f"{kind}_success_rate"] = float(np.mean(ok))
         metrics[f"{kind}_successes"] = int(np.sum(ok))
+        metrics[f"{kind}_ended"] = int(sum(r["ended"] for r in results))
         if kind in models.components:
             metrics[f"{kind}_components"] = models.components[kind]
         keys = [k for k in results[0] if k not in ("path", "gamma", "targets", "success")]

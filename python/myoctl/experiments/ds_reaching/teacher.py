@@ -120,7 +120,7 @@ def demonstrate(scene: Scene, q0: np.ndarray, q_final_of, box_offset, rng: np.ra
     n = max(int(round(duration / scene.dt)), 10)
     q_final = q_final_of(target)
     Q = joint_path(scene, hand_path(np.array([x0, via, target]), n), q0, q_final)
-    theta, ok = record(scene, Q, cfg.controller.settle_steps)
+    theta, ok = record(scene, Q, cfg.teacher.hold_steps)
     steps, sigma = cfg.controller.steps, cfg.teacher.smoothing_steps
     theta_n = time_normalise(theta, steps, sigma)
     x = scene.fk(theta_n)

@@ -13,12 +13,12 @@
 #include <Eigen/Cholesky>
 
 #include "myoctl/core/errors.h"
+#include "myoctl/core/math_constants.h"
 #include "myoctl/core/rng.h"
 
 namespace myoctl::ds {
 namespace {
 
-constexpr double kLog2Pi = 1.8378770664093454836;
 // A dimension with no variance at all (a constant column) gets this fraction
 // of the largest one as its scale (for the floor and the k-means++
 // distances). Only exactly constant ones: a dimension whose spread is merely

@@ -6,12 +6,12 @@
 #include "myoctl/core/archive.h"
 #include "myoctl/core/errors.h"
 #include "myoctl/core/flush_subnormals.h"
+#include "myoctl/core/math_constants.h"
 #include "myoctl/gp/hyperparameters.h"
 
 namespace myoctl::gp {
 namespace {
 constexpr std::uint32_t kVersion = 1;
-constexpr double kLog2Pi = 1.8378770664093454836;
 }  // namespace
 
 GaussianProcess::GaussianProcess(const Kernel& kernel, double variance_floor)

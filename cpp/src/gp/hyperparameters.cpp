@@ -7,13 +7,12 @@
 
 #include "myoctl/core/errors.h"
 #include "myoctl/core/flush_subnormals.h"
+#include "myoctl/core/math_constants.h"
 #include "myoctl/core/rng.h"
 #include "myoctl/gp/lbfgs.h"
 
 namespace myoctl::gp {
 namespace {
-
-constexpr double kLog2Pi = 1.8378770664093454836;
 
 void check_data(const Kernel& kernel, const MatrixRef& X, const MatrixRef& Y) {
   check_at_least("X rows", X.rows(), 1);

@@ -104,11 +104,19 @@ fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
 	  -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/fuzz/ $(FUZZ_BUILD)/fuzz/corpus $(FUZZ_BUILD)/fuzz/seeds
 
 # JOBS shards of the one binary in parallel (gtest sharding); each shard's
-# log is printed when it fails.
+# log is printed when it fails. Three long numerical checks are left to
+# `make test` (and to `make test-sanitize`, which runs everything): under the
+# sanitizers they took 181 s, 86 s and 62 s of the suite's 460 s here, and
+# the code they drive (IncrementalGP's update paths, the Arnoldi iteration,
+# the reservoir's scaling) runs in the suite's shorter tests as well.
+SANITIZE_CORE_SKIP := IncrementalGP.MatchesExactGPAfterTwentyThousandUpdatesAtFiveHundredPoints:$\
+  SpectralRadius.ArnoldiMatchesDenseEigenvaluesOnVariedMatrices:$\
+  EchoStateNetwork.ReservoirHasTheRequestedSpectralRadius
 test-sanitize-core: deps $(FUZZ_BUILD)/CMakeCache.txt
 	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target myoctl_sanitized_core_tests
 	@rc=0; pids=(); for i in $$(seq 0 $$(($(JOBS) - 1))); do \
 	  GTEST_TOTAL_SHARDS=$(JOBS) GTEST_SHARD_INDEX=$$i $(FUZZ_BUILD)/fuzz/myoctl_sanitized_core_tests --gtest_brief=1 \
+	    --gtest_filter=-$(SANITIZE_CORE_SKIP) \
 	    > $(FUZZ_BUILD)/sanitized_core_shard$$i.log 2>&1 & pids+=($$!); done; \
 	for i in $${!pids[@]}; do \
 	  if wait $${pids[$$i]}; then echo "shard $$i: $$(grep -h 'PASSED' $(FUZZ_BUILD)/sanitized_core_shard$$i.log)"; \

@@ -20,10 +20,10 @@
 namespace {
 
 void load_as_every_class(const std::string& bytes) {
-  static const std::string path = myoctl::test::scratch_path("fuzz_archive_input.bin");
+  static const myoctl::test::ScratchFile file("fuzz_archive_input.bin");
   for (const auto& c : myoctl::test::archived_classes()) {
     try {
-      c.load_bytes(path, bytes);
+      c.load_bytes(file.path(), bytes);
     } catch (const myoctl::FormatError&) {
       // rejected: what a corrupt archive must do
     } catch (const std::exception& e) {

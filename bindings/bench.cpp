@@ -28,8 +28,9 @@ using namespace pybind11::literals;
 // CPU seconds this thread has run (CLOCK_THREAD_CPUTIME_ID). A call's
 // thread-CPU time is its wall time without the time the thread was not
 // running: on a shared 2-core VM a preemption adds milliseconds to the wall
-// time of any call, which says nothing about the call's own worst case. It
-// does not count a wait either (a blocking refactor's wait on its worker):
+// time of any call, which says nothing about the call's own worst case (the
+// hypervisor's steal time of the vCPU stays in it: the guest cannot see it
+// per thread). It does not count a wait either (a blocking refactor's wait on its worker):
 // the benchmark reports those separately (refactor_wait_s).
 double thread_cpu_seconds() {
   timespec ts{};
@@ -61,16 +62,8 @@ Matrix time_rows(const MatrixRef& X, const MatrixRef& Y, Timed timed, After afte
 
 // time_rows' result as Python sees it: (n,) wall seconds, or (n, 2) wall and
 // thread-CPU seconds.
-py::array_t<double> as_times(const Matrix& t) {
-  if (t.cols() == 1) {
-    py::array_t<double> out(t.rows());
-    std::copy(t.data(), t.data() + t.rows(), out.mutable_data());
-    return out;
-  }
-  py::array_t<double> out({t.rows(), t.cols()});
-  for (Index i = 0; i < t.rows(); ++i)
-    for (Index j = 0; j < t.cols(); ++j) out.mutable_at(i, j) = t(i, j);
-  return out;
+py::object as_times(const Matrix& t) {
+  return t.cols() == 1 ? py::cast(Vector(t.col(0))) : py::cast(t);
 }
 
 // The untimed after() of a paced loop: call i starts at start + i * period

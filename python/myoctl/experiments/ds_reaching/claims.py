@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from ..base import Claim
+from .config import ControllerConfig
 
 # Fig. 8: successes from new start positions (the paper's counts) and the rates as the paper states them.
 PAPER_SUCCESSES = {("box", "velocity"): (22, 24), ("box", "acceleration"): (24, 24),
@@ -9,10 +10,12 @@ PAPER_SUCCESSES = {("box", "velocity"): (22, 24), ("box", "acceleration"): (24, 
 PAPER_PERCENT = {("box", "velocity"): 91, ("box", "acceleration"): 100, ("grasp", "velocity"): 24,
                  ("grasp", "acceleration"): 86}
 
+_END = ControllerConfig()  # when a reproduction is judged: the defaults' end of the motion
 _SUCCESS_NOTE = ("successes over the start grid (24 box / 21 grasp starts spread by farthest-point sampling over "
-                 "the reachable table, 4 cm above it), judged in the simulator once the motion has ended (gamma < 0.05 "
-                 "and the hand at rest, at most 3000 steps; the paper does not say when it judged): box = the released object ends "
-                 "inside the box and neither it nor the arm touched the box before; grasp = the piece between "
+                 "the reachable table, 4 cm above it), judged in the simulator once the motion has ended "
+                 f"(gamma < {_END.gamma_done:g} and the hand at rest, at most "
+                 f"{_END.steps + _END.settle_max_steps} steps; the paper does not say when it judged): "
+                 "box = the released object ends inside the box and neither it nor the arm touched the box before; grasp = the piece between "
                  "thumb and fingers, tilted < 15 deg, moved < 2 cm. Our scripted teacher, our arm4_reach scene; "
                  "the paper's constants (alpha 0.12, beta 0.06, alpha_gamma 0.06) over controller.time_scale "
                  "control steps (the paper gives no time unit). Mean over the seeds")

@@ -13,7 +13,6 @@ from .scene import Scene, fork_axes, grasp_pose, start_grid
 from .teacher import demonstrate
 
 
-
 def demonstrations(scene: Scene, rng: np.random.Generator) -> list:
     """cfg.teacher.demonstrations successful demonstrations from random reachable starts (failed ones are
     counted in scene.failed_demos)."""
@@ -97,11 +96,12 @@ def reproduce(scene: Scene, models: Models, kind: str, q0: np.ndarray, mod: ds.R
         G.append(mod.gamma)
         T.append(target)
         still = still + 1 if len(X) > 1 and np.linalg.norm(X[-1] - X[-2]) < c.rest_step_m else 0
-        if k >= c.steps and still >= c.rest_window and mod.gamma < c.gamma_done:
+        ended = still >= c.rest_window and mod.gamma < c.gamma_done
+        if k >= c.steps and ended:
             break
     out = scene.judge(touched, piece0, hold=theta)
     out["steps"] = len(X)
-    out["ended"] = bool(still >= c.rest_window and mod.gamma < c.gamma_done)
+    out["ended"] = bool(ended)
     out.update({"path": np.array(X), "gamma": np.array(G), "targets": np.array(T)})
     return out
 

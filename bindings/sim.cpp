@@ -203,7 +203,7 @@ void def_description_properties(py::class_<T>& c) {
                                for (auto kind : p.command_kinds()) k.emplace_back(to_string(kind));
                                return k;
                              },
-                             "'muscle', 'pam', 'position', 'motor' or 'other' per command")
+                             "'muscle', 'pam', 'position', 'pid', 'motor' or 'other' per command")
       .def_property_readonly("markers", &T::markers, "list of Marker")
       .def_property_readonly("marker_names", &T::marker_names)
       .def_property_readonly("joint_names", &T::joint_names, "hinge/slide joints, in qpos order")
@@ -215,6 +215,23 @@ void def_description_properties(py::class_<T>& c) {
       .def_property_readonly("n_pams", &T::n_pams)
       .def_property_readonly("pam_commands", &T::pam_commands, "command index of each PAM")
       .def("pam_params", &T::pam_params, py::arg("i"), "PamConfig of PAM i (0 <= i < n_pams).")
+      .def_property_readonly("n_pid_servos", &T::n_pid_servos)
+      .def_property_readonly("pid_commands", &T::pid_commands, "command index of each PID servo")
+      .def_property_readonly("pid_gains",
+                             [](const T& p) {
+                               py::list out;
+                               for (const JointPidGains& g : p.pid_gains()) {
+                                 py::dict d;
+                                 d["kp"] = g.kp;
+                                 d["ki"] = g.ki;
+                                 d["kd"] = g.kd;
+                                 d["torque_limit"] = g.torque_limit;
+                                 out.append(d);
+                               }
+                               return out;
+                             },
+                             "per PID servo: dict of kp (N m/rad), ki (N m/(rad s)), kd (N m s/rad), "
+                             "torque_limit (N m)")
       .def_property_readonly("stated_workspace", &T::stated_workspace,
                              "(3,) workspace extent the model states for its workspace marker, m")
       .def_property_readonly("workspace_marker", &T::workspace_marker, "index of that marker")
@@ -272,7 +289,8 @@ seed : int
 Notes
 -----
 Commands: muscle activations in [0, 1], PAM desired pressures in bar
-[0, p_max], servo target angles in rad, motor torques in N m (see
+[0, p_max], servo target angles in rad (position servos and PID servos, whose
+joint PID myoctl runs at every physics step), motor torques in N m (see
 ``command_kinds``). A command of the wrong length, NaN or out of range raises
 ValueError (models with ``clamps_commands`` clamp out-of-range values).
 Command ranges never exceed MuJoCo's +-1e10 (mjMAXVAL; MuJoCo zeroes every

@@ -6,6 +6,7 @@ set(MYOCTL_SIM_SOURCES
   src/sim/faults.cpp
   src/sim/model_files.cpp
   src/sim/mujoco_handles.cpp
+  src/sim/joint_pid.cpp
   src/sim/pam.cpp
   src/sim/plant.cpp
   src/sim/plant_description.cpp

@@ -4,9 +4,11 @@
   a table with an open box and a chess piece.
 
   A fixed torso puts the right shoulder at (0, -0.1, 0.65). Joints, all
-  position servos (MuJoCo <position>, P gain 40 / 40 / 15 / 25 N m/rad, joint
-  damping as the D term, torque limits 4 / 4 / 2 / 3 N m): "sh_flex"
-  (forward, -0.5..2.0 rad), "sh_abd" (sideways, -0.3..1.5 rad), "sh_rot"
+  PID servos as on the paper's robot (myoctl's joint PID at every 2 ms
+  physics step, joint_pid.h, through a <motor>: P 40 / 40 / 15 / 25 N m/rad,
+  I 4 x P per second (no steady-state sag under gravity), D 0.5 N m s/rad on
+  the error, torque limits 4 / 4 / 2 / 3 N m; joint damping 0.1 N m s/rad):
+  "sh_flex" (forward, -0.5..2.0 rad), "sh_abd" (sideways, -0.3..1.5 rad), "sh_rot"
   (about the upper arm, +-1.2 rad), "elbow" (flexion, 0..2.2 rad). Upper arm
   0.18 m / 0.3 kg, forearm with hand 0.20 m / 0.25 kg; reach 0.38 m. At rest
   the arm hangs straight down. Commands (4): target angles in rad.
@@ -20,10 +22,12 @@
   its grasp point marked by site "target_piece". The hand: a palm
   ("hand_geom"), two fingers on its -y side ("finger_index",
   "finger_middle") and an opposed thumb on its +y side ("thumb"), 30 mm
-  apart across the elbow axis, rigid, 80 g in all; site "grasp_center" marks the point between thumb and fingers that
-  a grasp brings to the piece's target_piece. Palm, fingers and thumb collide
-  with the table, the box and the piece; the piece with the table and the
-  box. The hand marker "marker_hand" is at the palm. The object the box
+  apart across the elbow axis, rigid, 80 g in all; site "grasp_center" marks
+  the point between thumb and fingers that a grasp brings to the piece's
+  target_piece. Palm, fingers and thumb collide with the table, the box and
+  the piece; the piece with the table, the box and the floor (a piece
+  knocked off the table lands there). The hand marker "marker_hand" is at
+  the palm. The object the box
   task puts into the box (a 3 cm cube, 20 g, free body "object") starts in
   the hand at grasp_center, held by the weld constraint "grasp"
   (Plant.set_equality_active("grasp", False) releases it; clear_faults
@@ -46,9 +50,14 @@
     <numeric name="myoctl_workspace" data="0.34 0.45 0.44"/>
     <numeric name="noise:joint_position" data="5e-4"/>
     <numeric name="quant:joint_position" data="1e-3"/>
+    <text name="pid:defaults" data="kd_Nms_per_rad=0.5"/>
+    <text name="pid:pid_sh_flex" data="kp_Nm_per_rad=40 ki_Nm_per_rad_s=160"/>
+    <text name="pid:pid_sh_abd" data="kp_Nm_per_rad=40 ki_Nm_per_rad_s=160"/>
+    <text name="pid:pid_sh_rot" data="kp_Nm_per_rad=15 ki_Nm_per_rad_s=60"/>
+    <text name="pid:pid_elbow" data="kp_Nm_per_rad=25 ki_Nm_per_rad_s=100"/>
   </custom>
   <default>
-    <joint armature="0.01" damping="0.6"/>
+    <joint armature="0.01" damping="0.1"/>
     <geom rgba="0.8 0.8 0.85 1" contype="0" conaffinity="0"/>
     <site size="0.01" rgba="0.8 0.2 0.2 1"/>
     <default class="scene">
@@ -57,7 +66,7 @@
   </default>
   <worldbody>
     <light pos="0.3 0 1.5" dir="0 0 -1"/>
-    <geom name="floor" type="plane" size="1.5 1.5 0.01" rgba="0.9 0.9 0.9 1"/>
+    <geom name="floor" class="scene" type="plane" size="1.5 1.5 0.01" rgba="0.9 0.9 0.9 1"/>
     <body name="torso" pos="0 0 0">
       <geom name="torso_geom" type="box" pos="-0.05 0 0.55" size="0.05 0.09 0.15" rgba="0.4 0.4 0.45 1"/>
       <geom name="head" type="sphere" pos="-0.05 0 0.8" size="0.06" rgba="0.4 0.4 0.45 1"/>
@@ -126,10 +135,10 @@
     <weld name="grasp" body1="object" body2="forearm" active="true"/>
   </equality>
   <actuator>
-    <position name="servo_sh_flex" joint="sh_flex" kp="40" forcerange="-4 4"/>
-    <position name="servo_sh_abd" joint="sh_abd" kp="40" forcerange="-4 4"/>
-    <position name="servo_sh_rot" joint="sh_rot" kp="15" forcerange="-2 2"/>
-    <position name="servo_elbow" joint="elbow" kp="25" forcerange="-3 3"/>
+    <motor name="pid_sh_flex" joint="sh_flex" forcerange="-4 4"/>
+    <motor name="pid_sh_abd" joint="sh_abd" forcerange="-4 4"/>
+    <motor name="pid_sh_rot" joint="sh_rot" forcerange="-2 2"/>
+    <motor name="pid_elbow" joint="elbow" forcerange="-3 3"/>
   </actuator>
   <keyframe>
     <!-- chess piece free joint (position, quaternion), the four arm joints,

@@ -192,6 +192,20 @@ def test_home_and_set_joint_positions():
     np.testing.assert_array_equal(plant.ground_truth().joint_positions, q)
 
 
+def test_pid_servos_hold_a_target_against_gravity():
+    # arm4_reach's joints are myoctl's joint PIDs (sim/joint_pid.h), not MuJoCo position servos.
+    plant = sim.Plant("arm4_reach")
+    assert plant.command_kinds == ["pid"] * 4
+    assert plant.n_pid_servos == 4 and list(plant.pid_commands) == [0, 1, 2, 3]
+    gains = plant.pid_gains
+    assert gains[0] == {"kp": 40.0, "ki": 160.0, "kd": 0.5, "torque_limit": 4.0}
+    target = np.asarray(plant.home_command) + np.array([0.1, 0.0, 0.0, -0.1])
+    for _ in range(300):
+        plant.step(target)
+    q = np.asarray(plant.ground_truth().joint_positions)
+    assert np.abs(q - target).max() < 1e-4  # the integral term removes the gravity sag
+
+
 def test_benchmark_runs_on_its_quick_setting(tmp_path):
     import json
     import subprocess

@@ -60,6 +60,9 @@ Plant::Plant(ModelFile file, const PlantConfig& config)
   pam_velocity_.resize(np);
   for (Index k = 0; k < np; ++k) pam_length_[k] = desc.home_actuator_lengths()[pam_commands()[static_cast<std::size_t>(k)]];
   pams_ = std::make_unique<PamBank>(desc.all_pam_params(), physics_dt, pam_length_);
+  const Index ns = n_pid_servos();
+  for (auto* v : {&pid_reference_, &pid_position_, &pid_velocity_}) v->resize(ns);
+  pids_ = std::make_unique<JointPidBank>(desc.pid_gains(), physics_dt, steps_per_control_);
   const int jitter_steps = static_cast<int>(
       rounded_count("dead_time_jitter", config.dead_time_jitter, physics_dt, 0, kMaxDelaySteps - dead_time_steps_));
   delay_ = std::make_unique<CommandDelay>(nu, dead_time_steps_, jitter_steps);
@@ -86,6 +89,7 @@ void Plant::settle_at(const mjtNum* qpos) {
   mjData* d = data_.get();
   const Vector& home = description_.home_command();
   const std::vector<Index>& pams = description_.pam_commands();
+  const std::vector<Index>& pids = description_.pid_commands();
   const double time = d->time;
   mujoco_call("Plant: settling at rest", [&] {
     mj_resetData(m, d);
@@ -94,6 +98,7 @@ void Plant::settle_at(const mjtNum* qpos) {
     d->time = time;
     for (int i = 0; i < m->nu; ++i) d->ctrl[i] = home[i];
     for (const Index i : pams) d->ctrl[i] = 0.0;
+    for (const Index i : pids) d->ctrl[i] = 0.0;
     mj_forward(m, d);
   });
   for (Index k = 0; k < n_pams(); ++k) {
@@ -102,6 +107,8 @@ void Plant::settle_at(const mjtNum* qpos) {
     pam_desired_[k] = home[i];
   }
   pams_->reset(pam_length_, pam_desired_);
+  for (Index k = 0; k < n_pid_servos(); ++k) pid_reference_[k] = home[pids[static_cast<std::size_t>(k)]];
+  pids_->reset(pid_reference_);
   delay_->fill(home);
   command_ = home;
   truth_.applied_commands = home;
@@ -182,6 +189,10 @@ const Observation& Plant::step(const VectorRef& command) {
   const std::vector<Index>& pams = description_.pam_commands();
   const std::vector<int>& qadr = description_.joint_qpos();
   const std::vector<int>& dof = description_.joint_dofs();
+  const Index ns = n_pid_servos();
+  const std::vector<Index>& pids = description_.pid_commands();
+  const std::vector<int>& pid_qadr = description_.pid_qpos();
+  const std::vector<int>& pid_dof = description_.pid_dofs();
   if (delay_->max_extra() > 0) {
     delay_->set_extra_delay(static_cast<int>(delay_rng_.integer(static_cast<std::uint64_t>(delay_->max_extra()) + 1)));
   }
@@ -209,6 +220,17 @@ const Observation& Plant::step(const VectorRef& command) {
         pams_->step(pam_desired_, pam_length_, pam_velocity_);
         const Vector& tension = pams_->tensions();
         for (Index p = 0; p < np; ++p) d->ctrl[pams[static_cast<std::size_t>(p)]] = -tension[p];
+      }
+      if (ns > 0) {
+        for (Index s = 0; s < ns; ++s) {
+          const std::size_t k = static_cast<std::size_t>(s);
+          pid_reference_[s] = u[pids[k]];
+          pid_position_[s] = d->qpos[pid_qadr[k]];
+          pid_velocity_[s] = d->qvel[pid_dof[k]];
+        }
+        pids_->step(pid_reference_, pid_position_, pid_velocity_);
+        const Vector& torque = pids_->torques();
+        for (Index s = 0; s < ns; ++s) d->ctrl[pids[static_cast<std::size_t>(s)]] = torque[s];
       }
       mj_step2(m, d);  // forces, acceleration, integration
       if (last) {

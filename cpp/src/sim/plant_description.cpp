@@ -20,6 +20,7 @@ bool starts_with(const std::string& s, const char* prefix) { return s.rfind(pref
 
 ActuatorKind classify(const mjModel& m, int i, const std::string& name) {
   if (starts_with(name, "pam_")) return ActuatorKind::kPam;
+  if (starts_with(name, "pid_")) return ActuatorKind::kPidServo;
   if (m.actuator_dyntype[i] == mjDYN_MUSCLE && m.actuator_gaintype[i] == mjGAIN_MUSCLE) return ActuatorKind::kMuscle;
   const bool on_joint = m.actuator_trntype[i] == mjTRN_JOINT || m.actuator_trntype[i] == mjTRN_JOINTINPARENT;
   const bool fixed_gain = m.actuator_gaintype[i] == mjGAIN_FIXED && m.actuator_dyntype[i] == mjDYN_NONE;
@@ -45,6 +46,27 @@ void check_pam_actuator(const mjModel& m, int i, const std::string& name) {
   }
 }
 
+// A PID servo must be a plain torque input on one joint: myoctl computes the
+// torque, and the forcerange is its limit.
+void check_pid_actuator(const mjModel& m, int i, const std::string& name) {
+  std::string problem;
+  const bool on_joint = m.actuator_trntype[i] == mjTRN_JOINT;
+  const int j = m.actuator_trnid[2 * i];
+  if (!on_joint || !(m.jnt_type[j] == mjJNT_HINGE || m.jnt_type[j] == mjJNT_SLIDE)) {
+    problem = "its transmission must be a hinge or slide joint";
+  } else if (m.actuator_dyntype[i] != mjDYN_NONE) problem = "it must have no activation dynamics (dyntype none)";
+  else if (m.actuator_gaintype[i] != mjGAIN_FIXED || m.actuator_gainprm[mjNGAIN * i] != 1.0) problem = "it needs gaintype fixed, gainprm 1 (a <motor>)";
+  else if (m.actuator_biastype[i] != mjBIAS_NONE) problem = "it needs biastype none (a <motor>)";
+  else if (m.actuator_gear[6 * i] != 1.0) problem = "its gear must be 1";
+  else if (m.actuator_ctrllimited[i]) problem = "it must not be ctrllimited (myoctl sets its torque)";
+  else if (!m.actuator_forcelimited[i] || !(m.actuator_forcerange[2 * i] < 0 && m.actuator_forcerange[2 * i + 1] > 0)) {
+    problem = "it needs a forcerange around 0 (the torque limit)";
+  }
+  if (!problem.empty()) {
+    throw std::invalid_argument("model: PID servo actuator '" + name + "' is not a <motor> torque input: " + problem);
+  }
+}
+
 }  // namespace
 
 const char* to_string(ActuatorKind kind) {
@@ -52,6 +74,7 @@ const char* to_string(ActuatorKind kind) {
     case ActuatorKind::kMuscle: return "muscle";
     case ActuatorKind::kPam: return "pam";
     case ActuatorKind::kPositionServo: return "position";
+    case ActuatorKind::kPidServo: return "pid";
     case ActuatorKind::kMotor: return "motor";
     case ActuatorKind::kOther: return "other";
   }
@@ -83,6 +106,11 @@ void PlantDescription::read_actuators(const mjModel& m) {
     pam_base = pam_params_from_keys(parse_key_values(*text, "model text pam:defaults"), PamConfig{},
                                     "model text pam:defaults");
   }
+  JointPidGains pid_base;
+  if (auto text = custom_text(m, "pid:defaults")) {
+    pid_base = joint_pid_gains_from_keys(parse_key_values(*text, "model text pid:defaults"), JointPidGains{},
+                                         "model text pid:defaults");
+  }
   for (int i = 0; i < m.nu; ++i) {
     const std::string name = name_of(m, mjOBJ_ACTUATOR, i);
     const ActuatorKind kind = classify(m, i, name);
@@ -103,6 +131,22 @@ void PlantDescription::read_actuators(const mjModel& m) {
       pam_commands_.push_back(i);
       lo = 0.0;
       hi = p.p_max;
+    } else if (kind == ActuatorKind::kPidServo) {
+      check_pid_actuator(m, i, name);
+      const int j = m.actuator_trnid[2 * i];
+      JointPidGains g = pid_base;
+      g.torque_limit = std::min(-m.actuator_forcerange[2 * i], m.actuator_forcerange[2 * i + 1]);
+      const std::string field = "model text pid:" + name;
+      if (auto text = custom_text(m, "pid:" + name)) g = joint_pid_gains_from_keys(parse_key_values(*text, field), g, field);
+      validate_joint_pid_gains(g, field);
+      pid_gains_.push_back(g);
+      pid_commands_.push_back(i);
+      pid_qpos_.push_back(m.jnt_qposadr[j]);
+      pid_dofs_.push_back(m.jnt_dofadr[j]);
+      if (m.jnt_limited[j]) {
+        lo = m.jnt_range[2 * j];
+        hi = m.jnt_range[2 * j + 1];
+      }
     } else if (kind == ActuatorKind::kPositionServo && !limited) {
       const int j = m.actuator_trnid[2 * i];
       if (m.jnt_limited[j]) {
@@ -199,7 +243,7 @@ void PlantDescription::read_home(const mjModel& m) {
   for (Index i = 0; i < nu; ++i) {
     const ActuatorKind kind = command_kinds_[static_cast<std::size_t>(i)];
     double h = 0.0;
-    if (kind == ActuatorKind::kPositionServo) h = home_lengths_[i];
+    if (kind == ActuatorKind::kPositionServo || kind == ActuatorKind::kPidServo) h = home_lengths_[i];
     else if (kind == ActuatorKind::kMuscle || kind == ActuatorKind::kPam) h = command_min_[i];
     home_command_[i] = std::clamp(h, command_min_[i], command_max_[i]);
   }

@@ -108,16 +108,23 @@ TEST(PlantDescription, PlantHoldsTheDescriptionItsAccessorsReport) {
 }
 
 TEST(PlantDescription, ServoHomeCommandIsTheHomeKeyframeAngle) {
+  // manipulator6_markers has position servos, arm4_reach PID servos.
+  for (const char* name : {"manipulator6_markers", "arm4_reach"}) {
+    Plant p(name);
+    const PlantDescription& d = p.description();
+    bool any_servo = false;
+    for (Index i = 0; i < d.n_commands(); ++i) {
+      const ActuatorKind kind = d.command_kinds()[static_cast<std::size_t>(i)];
+      if (kind != ActuatorKind::kPositionServo && kind != ActuatorKind::kPidServo) continue;
+      any_servo = true;
+      EXPECT_DOUBLE_EQ(d.home_command()[i], d.home_actuator_lengths()[i])
+          << name << " " << d.command_names()[static_cast<std::size_t>(i)];
+    }
+    EXPECT_TRUE(any_servo) << name;
+  }
+  // arm4_reach's "home" keyframe, not its reference configuration.
   Plant p("arm4_reach");
   const PlantDescription& d = p.description();
-  bool any_servo = false;
-  for (Index i = 0; i < d.n_commands(); ++i) {
-    if (d.command_kinds()[static_cast<std::size_t>(i)] != ActuatorKind::kPositionServo) continue;
-    any_servo = true;
-    EXPECT_DOUBLE_EQ(d.home_command()[i], d.home_actuator_lengths()[i]) << d.command_names()[static_cast<std::size_t>(i)];
-  }
-  EXPECT_TRUE(any_servo);
-  // arm4_reach's "home" keyframe, not its reference configuration.
   const mjModel& m = p.model();
   EXPECT_NE(d.home_qpos(), std::vector<mjtNum>(m.qpos0, m.qpos0 + m.nq));
   EXPECT_DOUBLE_EQ(d.home_qpos()[7], 0.3);

@@ -2,6 +2,7 @@
 list(APPEND MYOCTL_CPP_TESTS
   cpp/sim/test_configuration_check.cpp
   cpp/sim/test_faults.cpp
+  cpp/sim/test_joint_pid.cpp
   cpp/sim/test_model_files.cpp
   cpp/sim/test_models.cpp
   cpp/sim/test_no_allocation.cpp

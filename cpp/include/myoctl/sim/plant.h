@@ -7,13 +7,16 @@
 //
 //   - Actuators, one command each: Hill muscles (activation in [0, 1]),
 //     PAMs (desired gauge pressure in bar, [0, p_max], force computed in C++
-//     each physics step, pam.h), position servos (target angle, rad), motors
-//     (torque, N m); see plant_description.h for how each is recognised.
+//     each physics step, pam.h), position servos (target angle, rad), PID
+//     servos (target angle, rad, torque computed by a joint PID each physics
+//     step, joint_pid.h), motors (torque, N m); see plant_description.h for
+//     how each is recognised.
 //   - A command dead time for every actuator: each command reaches the
 //     actuator dead_time_steps() physics steps after step() received it (a
 //     ring buffer; optionally varying per control period by up to
 //     dead_time_jitter_steps() more), on top of the actuator's own dynamics (muscle activation,
-//     the PAM valve's dead time and pressure lag).
+//     the PAM valve's dead time and pressure lag; a PID servo acts on the
+//     command after the dead time).
 //   - Sensors with the model's noise and quantisation (sensor_noise.h),
 //     drawn from a seeded generator; ground_truth() holds the exact values,
 //     for evaluation only.
@@ -165,6 +168,10 @@ class Plant {
   Index n_pams() const { return description_.n_pams(); }
   const std::vector<Index>& pam_commands() const { return description_.pam_commands(); }
   const PamConfig& pam_params(Index i) const { return description_.pam_params(i); }
+  // PID servos: their number, the command index of each, and their gains.
+  Index n_pid_servos() const { return description_.n_pid_servos(); }
+  const std::vector<Index>& pid_commands() const { return description_.pid_commands(); }
+  const std::vector<JointPidGains>& pid_gains() const { return description_.pid_gains(); }
   // The workspace the model states ("myoctl_workspace"; zeros if none) and
   // the index of the marker it is about (-1 when the model has no marker).
   const Vector& stated_workspace() const { return description_.stated_workspace(); }
@@ -194,7 +201,8 @@ class Plant {
 
   // The home posture at rest, now: joints at the home keyframe (blocked
   // joints stay where they are blocked), velocities zero, muscles relaxed,
-  // PAMs vented, dead-time buffers holding home_command(). Time and the noise
+  // PAMs vented, PID integrals 0, dead-time buffers holding home_command().
+  // Time and the noise
   // stream go on. A teleport, not a motion. Returns the new reading.
   const Observation& home();
 
@@ -292,6 +300,9 @@ class Plant {
   // PAMs: the bank and its gathered inputs (dim n_pams).
   std::unique_ptr<PamBank> pams_;
   Vector pam_desired_, pam_length_, pam_velocity_;
+  // PID servos: the bank and its gathered inputs (dim n_pid_servos).
+  std::unique_ptr<JointPidBank> pids_;
+  Vector pid_reference_, pid_position_, pid_velocity_;
   Observation observation_;
   GroundTruth truth_;
   std::vector<BlockedJoint> blocked_;

@@ -11,6 +11,11 @@
 //     gauge pressure in bar, [0, p_max].
 //   Position servos: MuJoCo <position> actuators on joints; command = target
 //     joint angle (rad) within the joint's range.
+//   PID servos: <motor> actuators named "pid_*" on a hinge or slide joint
+//     (gear 1, not ctrllimited, forcelimited: the forcerange is the torque
+//     limit) whose torque myoctl computes by a PID at every physics step
+//     (joint_pid.h); command = target joint angle (rad) within the joint's
+//     range.
 //   Motors: <motor> actuators on joints; command = torque (N m).
 //
 // Markers are the model's sites whose name starts with "marker" (for example
@@ -32,6 +37,7 @@
 //   myoctl_payload_radius  radius of the payload sphere for its inertia, m
 //   noise:* / quant:*      sensor noise (sensor_noise.h)
 //   pam:defaults, pam:<actuator> (text)  PAM parameters (pam.h)
+//   pid:defaults, pid:<actuator> (text)  PID servo gains (joint_pid.h)
 //
 // Thread safety: immutable after construction; any number of threads may
 // read one description at once (a Plant's description() too, while the plant
@@ -44,13 +50,14 @@
 #include <vector>
 
 #include "myoctl/core/types.h"
+#include "myoctl/sim/joint_pid.h"
 #include "myoctl/sim/pam.h"
 #include "myoctl/sim/sensor_noise.h"
 
 namespace myoctl::sim {
 
-enum class ActuatorKind { kMuscle, kPam, kPositionServo, kMotor, kOther };
-// "muscle", "pam", "position", "motor", "other".
+enum class ActuatorKind { kMuscle, kPam, kPositionServo, kPidServo, kMotor, kOther };
+// "muscle", "pam", "position", "pid", "motor", "other".
 const char* to_string(ActuatorKind kind);
 
 struct Marker {
@@ -67,7 +74,8 @@ class PlantDescription {
   // `model_path` is the MJCF file it was loaded from, kept for messages.
   // Computes the transmission lengths at the home posture on a temporary
   // mjData. A malformed setting (a PAM actuator that is not a plain force
-  // input, bad "pam:*" text, "tag:*", "myoctl_workspace",
+  // input, a PID servo that is not a force-limited motor on a joint, bad
+  // "pam:*" or "pid:*" text, "tag:*", "myoctl_workspace",
   // "myoctl_workspace_marker", "myoctl_home_command", a non-positive
   // "myoctl_payload_radius") raises std::invalid_argument naming the field.
   PlantDescription(const mjModel& model, std::string model_path);
@@ -93,14 +101,16 @@ class PlantDescription {
   const std::vector<ActuatorKind>& command_kinds() const { return command_kinds_; }
   // (n_commands) bounds of each command in its unit (activation, bar, rad,
   // N m): the ctrlrange when limited; muscles [0, 1] otherwise; PAMs
-  // [0, p_max]; unlimited servos the joint range times the gear; else
+  // [0, p_max]; unlimited position servos the joint range times the gear;
+  // PID servos the joint range (unlimited joints: the bound below); else
   // [-mjMAXVAL, mjMAXVAL]. Always within [-mjMAXVAL, mjMAXVAL] = +-1e10:
   // MuJoCo zeroes every control when one is beyond it, so a wider ctrlrange
   // is cut there (and one entirely beyond it is rejected at load).
   const Vector& command_min() const { return command_min_; }
   const Vector& command_max() const { return command_max_; }
   // (n_commands) the command that holds the robot relaxed at home: muscle
-  // activations and PAM pressures at their minimum, servo targets at the
+  // activations and PAM pressures at their minimum, servo (position and PID)
+  // targets at the
   // home joint angles, other commands 0 (each clamped to its range), or the
   // model's "myoctl_home_command".
   const Vector& home_command() const { return home_command_; }
@@ -117,6 +127,16 @@ class PlantDescription {
   const PamConfig& pam_params(Index i) const;
   // All of them (n_pams).
   const std::vector<PamConfig>& all_pam_params() const { return pam_params_; }
+
+  // --- PID servos ---
+  Index n_pid_servos() const { return static_cast<Index>(pid_commands_.size()); }
+  // Command index of each PID servo, increasing.
+  const std::vector<Index>& pid_commands() const { return pid_commands_; }
+  // Gains of each ("pid:defaults" overridden by "pid:<actuator>", the torque
+  // limit from the forcerange), and the qpos and dof address of its joint.
+  const std::vector<JointPidGains>& pid_gains() const { return pid_gains_; }
+  const std::vector<int>& pid_qpos() const { return pid_qpos_; }
+  const std::vector<int>& pid_dofs() const { return pid_dofs_; }
 
   // --- markers, joints, cameras, sensors ---
   Index n_markers() const { return static_cast<Index>(markers_.size()); }
@@ -169,6 +189,9 @@ class PlantDescription {
   bool clamp_commands_ = false;
   std::vector<std::string> command_names_;
   std::vector<ActuatorKind> command_kinds_;
+  std::vector<Index> pid_commands_;
+  std::vector<JointPidGains> pid_gains_;
+  std::vector<int> pid_qpos_, pid_dofs_;
   Vector command_min_, command_max_, home_command_, home_lengths_, workspace_;
   std::vector<Index> pam_commands_;
   std::vector<PamConfig> pam_params_;

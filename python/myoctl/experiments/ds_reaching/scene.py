@@ -104,8 +104,10 @@ class Scene:
             p.step(q)
 
     def drive_to(self, q, steps: int):
-        """Servo commands moving linearly from the measured joint angles to q over `steps` control steps."""
-        q0 = np.asarray(self.plant.ground_truth().joint_positions, float)
+        """Servo commands moving linearly from the measured joint angles to q over `steps` control steps
+        (the measured angles clipped to the command range: a joint pressed against its limit sits a little
+        beyond it)."""
+        q0 = np.clip(np.asarray(self.plant.ground_truth().joint_positions, float), self.lo, self.hi)
         for s in np.linspace(0.0, 1.0, steps):
             self.plant.step((1 - s) * q0 + s * np.asarray(q, float))
 

@@ -170,6 +170,7 @@ void IncrementalGP::add(const VectorRef& x, const VectorRef& y) {
     throw std::runtime_error("IncrementalGP.add: the model is full (max_points = " + std::to_string(C_) +
                              "); use replace() or update()");
   }
+  finish_background_refactor_if_due();
   strategy_->add(*this, x, y);
   slot_of_pos_[static_cast<std::size_t>(n_)] = n_;
   pos_of_slot_[static_cast<std::size_t>(n_)] = n_;
@@ -185,6 +186,7 @@ void IncrementalGP::add(const VectorRef& x, const VectorRef& y) {
 void IncrementalGP::replace(Index i, const VectorRef& x, const VectorRef& y) {
   check_slot(i);
   check_sample(x, y);
+  finish_background_refactor_if_due();
   const Index position = pos_of_slot_[static_cast<std::size_t>(i)];  // before: Cholesky moves it to the end
   strategy_->replace(*this, i, x, y);
   stamp_[static_cast<std::size_t>(i)] = clock_++;
@@ -205,6 +207,7 @@ void IncrementalGP::remove_position_rows(Index p) {
 
 void IncrementalGP::remove(Index i) {
   check_slot(i);
+  finish_background_refactor_if_due();
   const Index n = n_;
   const Index p = pos_of_slot_[static_cast<std::size_t>(i)];
   strategy_->remove(*this, p);
@@ -233,7 +236,7 @@ void IncrementalGP::after_update() {
   ++updates_since_refactor_;
   if (!drift_control_) return;
   if (refactor_pending()) {
-    advance_background_refactor();  // the live checks wait for the fresh model
+    ++job_->age;  // the live checks wait for the fresh model
     return;
   }
   if (settings_.refactor_every > 0 && updates_since_refactor_ >= settings_.refactor_every) {

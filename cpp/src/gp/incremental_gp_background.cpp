@@ -3,11 +3,19 @@
 // Timeline of one rebuild, for lag L:
 //   update t        the update asks for a rebuild: copy the n points, start
 //                   the worker (fit of a fresh model of them), return;
-//   t+1 .. t+L      each update is applied to the live model and logged; the
+//   t+1 .. t+L-1    each update is applied to the live model and logged; the
 //                   worker, once fitted, replays the logged operations on the
 //                   fresh model in order as they arrive;
-//   t+L             the log is closed, the fresh model taken (waiting only if
-//                   the worker is late) and its factorisation swapped in.
+//   t+L             before it changes anything, the log is closed, the fresh
+//                   model taken and its factorisation swapped in; then the
+//                   update is applied to it. When the worker has fitted and
+//                   applied every logged operation (the usual case: it idles
+//                   on the log), the fresh model is taken under the log's lock
+//                   at once, without waiting for the worker thread to wake up
+//                   and end; otherwise the update waits for it (the worker is
+//                   late: refactor_wait_seconds()). The factorisation the live
+//                   model gives up stays in the job and is freed by the next
+//                   rebuild's worker, off the caller's thread.
 // The control thread's cost per update is its own update plus an O(D + M)
 // log entry: the replay (one O(N²) update per logged operation, which on the
 // control thread tripled the cost of L updates) runs on the worker. The
@@ -52,25 +60,36 @@ void IncrementalGP::start_background_refactor() {
   {
     std::lock_guard<std::mutex> lock(job.mu);
     job.head = job.count = 0;
-    job.closing = job.discard = false;
+    job.closing = job.discard = job.fitted = false;
   }
   job.age = 0;
+  // The last worker returned when its log was closed at the swap, usually
+  // long before (a drift check may ask for a rebuild a few updates after a
+  // swap: then this waits for that thread's last instructions). Its error,
+  // if any, was rethrown at the swap; a result already adopted has none.
+  if (job.result.valid()) job.result.wait();
   // The worker reads the job's kernel, settings and copies, which the
   // caller's thread does not touch until it has taken the result, and the
-  // log under the job's lock.
+  // log and `fresh` under the job's lock.
   RefactorJob* j = &job;
-  job.result = std::async(std::launch::async, [j] { return j->build_and_replay(); });
+  job.result = std::async(std::launch::async, [j] { j->build_and_replay(); });
   job.active = true;
 }
 
-std::unique_ptr<IncrementalGP> IncrementalGP::RefactorJob::build_and_replay() {
-  auto fresh = std::make_unique<IncrementalGP>(*kernel, fresh_settings);
-  fresh->drift_control_ = false;
-  fresh->fit(X.topRows(n), Y.topRows(n));
+void IncrementalGP::RefactorJob::build_and_replay() {
+  fresh.reset();  // the factorisation given up at the last swap
+  auto model = std::make_unique<IncrementalGP>(*kernel, fresh_settings);
+  model->drift_control_ = false;
+  model->fit(X.topRows(n), Y.topRows(n));
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    fresh = std::move(model);
+    fitted = true;
+  }
   for (;;) {
     std::unique_lock<std::mutex> lock(mu);
     logged.wait(lock, [this] { return count > 0 || closing; });
-    if (count == 0 || discard) return fresh;  // closing with all applied, or not wanted
+    if (count == 0 || discard) return;  // closing with all applied, or not wanted
     const Op& op = ring[head];
     lock.unlock();
     // The fresh model's positions follow the live model's (each operation
@@ -106,23 +125,35 @@ void IncrementalGP::log_for_background(int kind, Index position, const VectorRef
   job.logged.notify_one();
 }
 
-void IncrementalGP::advance_background_refactor() {
+void IncrementalGP::finish_background_refactor_if_due() {
+  if (!refactor_pending()) return;
   RefactorJob& job = *job_;
-  if (++job.age < settings_.refactor_lag) return;
-  close_background_log(false);
-  // Waiting happens only when the updates come faster than real time (a
-  // simulation run flat out) or the machine is overloaded: timed apart.
-  const bool ready = job.result.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
-  Timer wait;
-  std::unique_ptr<IncrementalGP> fresh;
-  try {
-    fresh = job.result.get();  // rethrows the worker's error (K_y not positive definite)
-  } catch (...) {
-    job.active = false;
-    throw;
+  if (job.age + 1 < settings_.refactor_lag) return;  // this is not yet the lag-th update
+  // When the worker has fitted and applied every logged operation it is idle
+  // on the log (or about to be) and touches `fresh` no more once the log is
+  // closed: the fresh model is taken now, without waiting for its thread to
+  // wake up and end. Otherwise the worker finishes the log, then ends.
+  bool caught_up;
+  {
+    std::lock_guard<std::mutex> lock(job.mu);
+    caught_up = job.fitted && job.count == 0;
+    job.closing = true;
   }
-  if (!ready) refactor_wait_seconds_ += wait.seconds();
-  adopt_factorisation(*fresh);
+  job.logged.notify_one();
+  if (!caught_up) {
+    // Waiting happens only when the updates come faster than real time (a
+    // simulation run flat out) or the machine is overloaded: timed apart.
+    Timer wait;
+    job.result.wait();
+    refactor_wait_seconds_ += wait.seconds();
+    try {
+      job.result.get();  // rethrows the worker's error (K_y not positive definite)
+    } catch (...) {
+      job.active = false;
+      throw;
+    }
+  }
+  adopt_factorisation(*job.fresh);
   job.active = false;
 }
 
@@ -161,6 +192,7 @@ void IncrementalGP::cancel_background_refactor() {
     } catch (...) {  // a failed rebuild that is no longer wanted
     }
   }
+  job.fresh.reset();
   job.active = false;
 }
 

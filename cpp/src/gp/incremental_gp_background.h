@@ -35,10 +35,13 @@ struct IncrementalGP::RefactorJob {
   Matrix X, Y;  // the points at the start, position order (C×D, C×M; n rows used)
   Index n = 0;
 
-  // The worker's part: fits a fresh model of X, Y, then replays the logged
-  // operations on it in order as they arrive, until `closing` and the log
-  // is empty; returns the fresh model.
-  std::unique_ptr<IncrementalGP> build_and_replay();
+  // The worker's part: frees the last rebuild's model (the factorisation
+  // the live model gave up at its swap, so that its O(N²) free is not on the
+  // caller's thread), fits a fresh model of X, Y into `fresh`, then replays
+  // the logged operations on it in order as they arrive, until `closing` and
+  // the log is empty. An error (K_y not positive definite) reaches the
+  // caller through `result`.
+  void build_and_replay();
 
   // The log, a ring of lag + 2 entries, written by the caller's thread
   // (slot (head + count) % size) and consumed by the worker (slot head,
@@ -49,12 +52,20 @@ struct IncrementalGP::RefactorJob {
   std::size_t head = 0, count = 0;  // guarded by mu
   bool closing = false;             // guarded by mu: no more operations come
   bool discard = false;             // guarded by mu: the result is not wanted (stop early)
+  bool fitted = false;              // guarded by mu: `fresh` holds the fit; the worker only
+                                    // touches it again to apply a logged operation
   std::mutex mu;
   std::condition_variable logged;   // count grew or closing was set
 
+  // The fresh model: written by the worker until it is fitted and caught up
+  // with the log, then taken by the caller's thread at the swap (which
+  // leaves the live model's old factorisation in it, freed by the next
+  // worker or the destructor).
+  std::unique_ptr<IncrementalGP> fresh;
+
   bool active = false;
-  Index age = 0;                 // updates since the start
-  std::future<std::unique_ptr<IncrementalGP>> result;  // the worker's fresh model
+  Index age = 0;              // updates since the start
+  std::future<void> result;   // the worker's end (and its error, if any)
 };
 
 }  // namespace myoctl::gp

@@ -55,9 +55,9 @@ GoalBabblingConfig config(InverseKernel kernel, bool random_babbling) {
 // Rebuild events of all local models so far: the one documented exception
 // to "never allocates" in IncrementalGP. With refactor_lag = 0 the rebuild
 // (O(N³), O(N²) temporaries) runs in the step; with a lag (the tracking
-// default) the step that starts it allocates the worker thread, and the one
-// that swaps it in frees the old factorisation. Each start and each swap
-// changes this count.
+// default) the step that starts it allocates the worker thread (the swap
+// neither allocates nor frees: test_incremental_gp_background.cpp). Each
+// start and each swap changes this count.
 Index rebuild_events(const GoalBabbling& b) {
   const gp::LocalGPSet& gps = b.learner().gps();
   Index r = 0;

@@ -9,6 +9,7 @@
 #include <vector>
 #include <string>
 
+#include "../support/count_allocations.h"
 #include "gp_test_util.h"
 #include "myoctl/gp/incremental_gp.h"
 #include "myoctl/gp/se_kernel.h"
@@ -162,6 +163,35 @@ TEST(IncrementalGPBackground, RefactorFitSaveAndDestructionWhileARebuildIsInFlig
     Driver e;
     while (!h.refactor_pending()) e.next(h, ref);
   }
+}
+
+// In a loop slower than the worker, the update that swaps the rebuilt model
+// in neither waits for the worker thread nor allocates or frees: the log is
+// closed before that update changes anything (the worker has applied the
+// last logged operation a period earlier) and the old factorisation is freed
+// by the next rebuild's worker. (Before, the swap waited for the worker to
+// apply the swapping update's own operation and to end, and freed the old
+// factorisation: at N = 1000 about 2x a median update.)
+TEST(IncrementalGPBackground, ASwapInAPacedLoopNeitherWaitsNorTouchesTheHeap) {
+  IncrementalGP g(kernel4(), config(UpdateMode::kCholesky, DropPolicy::kOldest, 4));
+  Rng rng(7);
+  Vector x(kD), y(kM);
+  int swaps = 0;
+  for (int t = 0; t < 300; ++t) {
+    for (Index i = 0; i < kD; ++i) x[i] = rng.uniform(-1, 1);
+    y << std::sin(2 * x[0]) + 0.1 * x[1], std::cos(x[2] - x[3]);
+    const bool was_pending = g.refactor_pending();
+    const myoctl::test::HeapCalls heap = myoctl::test::count_heap_calls([&] { g.update(x, y); });
+    if (was_pending && !g.refactor_pending()) {
+      ++swaps;
+      EXPECT_EQ(heap.allocations, 0) << "update " << t;
+      EXPECT_EQ(heap.frees, 0) << "update " << t;
+    }
+    // A 60-point fit takes well under a millisecond, even under a sanitizer.
+    std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  }
+  EXPECT_GE(swaps, 10);
+  EXPECT_EQ(g.refactor_wait_seconds(), 0.0);
 }
 
 TEST(IncrementalGPBackground, TheLagIsRangeChecked) {

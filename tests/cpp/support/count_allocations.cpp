@@ -12,8 +12,12 @@ namespace {
 // reading it never allocates.
 thread_local bool t_counting = false;
 thread_local long t_allocations = 0;
+thread_local long t_frees = 0;
 inline void count() {
   if (t_counting) ++t_allocations;
+}
+inline void count_free(const volatile void* p) {
+  if (t_counting && p != nullptr) ++t_frees;
 }
 }  // namespace
 
@@ -22,12 +26,14 @@ inline void count() {
 // replacing it here would hand glibc blocks to ASan's free. ASan calls this
 // weak hook on every allocation it serves (malloc, new, realloc, aligned).
 extern "C" void __sanitizer_malloc_hook(const volatile void*, std::size_t) { count(); }
+extern "C" void __sanitizer_free_hook(const volatile void* p) { count_free(p); }
 #else
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
 void* __libc_realloc(void*, std::size_t);
 void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
 }
 
 extern "C" {
@@ -51,6 +57,10 @@ void* memalign(std::size_t alignment, std::size_t n) {
   count();
   return __libc_memalign(alignment, n);
 }
+void free(void* p) {
+  count_free(p);
+  __libc_free(p);
+}
 int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
   count();
   void* p = __libc_memalign(alignment, n);
@@ -63,12 +73,14 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
 
 namespace myoctl::test {
 
-long count_allocations(const std::function<void()>& f) {
-  t_allocations = 0;
+long count_allocations(const std::function<void()>& f) { return count_heap_calls(f).allocations; }
+
+HeapCalls count_heap_calls(const std::function<void()>& f) {
+  t_allocations = t_frees = 0;
   t_counting = true;
   f();
   t_counting = false;
-  return t_allocations;
+  return {t_allocations, t_frees};
 }
 
 }  // namespace myoctl::test

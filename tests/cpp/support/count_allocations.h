@@ -15,4 +15,13 @@ namespace myoctl::test {
 // of other threads, such as a background rebuild's worker, are not counted).
 long count_allocations(const std::function<void()>& f);
 
+// The calling thread's heap allocations and frees (free of a non-null
+// pointer) while f() runs: a hot path that frees a large block (an N×N
+// factorisation) pays for it as much as for an allocation.
+struct HeapCalls {
+  long allocations = 0;
+  long frees = 0;
+};
+HeapCalls count_heap_calls(const std::function<void()>& f);
+
 }  // namespace myoctl::test

@@ -71,10 +71,16 @@
 // keeps updating on its drifted representation (and skips its checks) and
 // logs each add/replace/remove by position; the worker, once it has fitted,
 // replays the logged operations on the fresh model as they arrive (each an
-// ordinary O(N²) update, off the control thread). `refactor_lag` updates
-// after the start the log is closed and the fresh factorisation replaces the
-// live one (a swap; the update waits if the worker has not caught up:
-// refactor_wait_seconds() counts that time). The swapped-in factorisation is
+// ordinary O(N²) update, off the control thread). The `refactor_lag`-th
+// update after the start closes the log before it changes anything, and the
+// fresh factorisation replaces the live one (a swap; the update is then
+// applied to it). So the worker has had a whole control period to apply the
+// last logged operation, and the swap takes the fresh model at once; the
+// update waits only if the worker has not caught up (refactor_wait_seconds()
+// counts that time). The live model's old factorisation is freed by the
+// next rebuild's worker, not by the update (so with a lag the model holds a
+// second factorisation's storage from its first rebuild on: the memory a
+// rebuild needs anyway, kept between rebuilds). The swapped-in factorisation is
 // bit for bit the one a blocking rebuild at the start followed by the same
 // updates would hold. refactor(), fit() and the destructor stop a running
 // worker and discard its result. The worker reads only its own copies and
@@ -150,9 +156,9 @@ struct IncrementalGPConfig {
   // Background rebuild (see "Bounded rebuild" above), in updates, >= 0. 0:
   // every rebuild runs inside the update that asks for it (O(N³) there). > 0:
   // that update hands a copy of the points to a worker thread and returns;
-  // the worker also replays the updates made since, and `refactor_lag`
-  // updates later the rebuilt model replaces the drifted representation
-  // (waiting for the worker only if it has not caught up). Every update then
+  // the worker also replays the updates made since, and the `refactor_lag`-th
+  // update after it first swaps the rebuilt model in for the drifted
+  // representation (waiting for the worker only if it has not caught up). Every update then
   // costs about one ordinary update plus a log entry, and the results are
   // the same whatever the worker's timing. In a loop of period T whose
   // updates take u, choose lag >= fit_time / (T - u) with some margin (the
@@ -293,7 +299,9 @@ class IncrementalGP final : public OnlineRegressor {
   // Background rebuild (refactor_lag > 0; incremental_gp_background.cpp).
   struct RefactorJob;
   void start_background_refactor();
-  void advance_background_refactor();
+  // At the start of an add/replace/remove, after its checks: the swap, when
+  // the rebuild in flight is due (its `refactor_lag`-th update).
+  void finish_background_refactor_if_due();
   void close_background_log(bool discard);  // no more operations; `discard`: stop replaying
   void cancel_background_refactor();
   void log_for_background(int kind, Index position, const VectorRef& x, const VectorRef& y);

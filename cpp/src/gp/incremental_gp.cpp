@@ -235,6 +235,10 @@ void IncrementalGP::remove_from_maps(Index slot, Index p) {
 void IncrementalGP::after_update() {
   ++updates_since_refactor_;
   if (!drift_control_) return;
+  if (swapped_) {
+    swapped_ = false;
+    return;
+  }
   if (refactor_pending()) {
     ++job_->age;  // the live checks wait for the fresh model
     return;

@@ -155,6 +155,9 @@ void IncrementalGP::finish_background_refactor_if_due() {
   }
   adopt_factorisation(*job.fresh);
   job.active = false;
+  // This update, applied next, is the rebuild's lag-th: it runs no drift check
+  // (as when the swap came at its end), so the checks see the same rows.
+  swapped_ = true;
 }
 
 void IncrementalGP::close_background_log(bool discard) {

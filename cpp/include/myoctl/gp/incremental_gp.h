@@ -340,6 +340,7 @@ class IncrementalGP final : public OnlineRegressor {
   std::unique_ptr<RefactorJob> job_;  // refactor_lag > 0 only
   bool drift_control_ = true;         // off in a background rebuild's fresh model
   double refactor_wait_seconds_ = 0.0;
+  bool swapped_ = false;  // the present update swapped a rebuild in: no drift check after it
 
   // Scratch of the updates, sized at construction.
   Vector k_, v_, t_, u_, work_, xbuf_, mbuf_, ebuf_;

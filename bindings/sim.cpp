@@ -31,6 +31,19 @@ void bind_model_files(py::module_& m) {
   m.def("mujoco_version", &mujoco_version, "Version of the MuJoCo library in use.");
 }
 
+// GeomShape (plant.h): a geom's shape as the model states it.
+void bind_geom_shape(py::module_& m) {
+  py::class_<GeomShape>(m, "GeomShape", "A geom's shape as the model states it (Plant.geom_shape).")
+      .def_readonly("type", &GeomShape::type, "'plane', 'sphere', 'capsule', 'ellipsoid', 'cylinder', 'box', 'mesh', ...")
+      .def_readonly("size", &GeomShape::size,
+                    "(3,) MuJoCo's size: box half-extents; sphere radius; capsule and cylinder radius, half-length "
+                    "(along the geom's z)")
+      .def_readonly("pos", &GeomShape::pos, "(3,) position in its body's frame, m")
+      .def_readonly("quat", &GeomShape::quat, "(4,) orientation in its body's frame, w x y z")
+      .def_readonly("body", &GeomShape::body, "the body it is on ('world' for the world's own geoms)")
+      .def("__repr__", [](const GeomShape& g) { return "GeomShape(" + g.type + " on " + g.body + ")"; });
+}
+
 // PamConfig and the static PAM force law (pam.h).
 void bind_pam_params(py::module_& m) {
   py::class_<PamConfig>(m, "PamConfig", R"doc(
@@ -363,6 +376,9 @@ Observation
            "for evaluation).")
       .def("contact_pairs", locked(&Plant::contact_pairs),
            "The (geom, geom) name pairs in contact now, each once (ground truth, for evaluation).")
+      .def("geom_shape", locked(&Plant::geom_shape), py::arg("geom"),
+           "The model's GeomShape of geom `geom` (its shape in its body's frame, as the model states it). "
+           "ValueError listing the model's geoms for an unknown name.")
       .def("set_body_offset", locked(&Plant::set_body_offset), py::arg("body"), py::arg("pos"), py::arg("quat"), R"doc(
 Move a body (and everything on it) relative to its nominal place in its parent.
 
@@ -455,6 +471,7 @@ Threading: not thread-safe; calls on one object are serialised by its lock.
 void bind_sim(py::module_& m) {
   bind_model_files(m);
   bind_pam_params(m);
+  bind_geom_shape(m);
   bind_marker(m);
   bind_sensor_noise(m);
   bind_observation(m);

@@ -5,8 +5,10 @@ bundled model (``models()``) at a fixed control period; ``step(command)``
 returns an ``Observation`` (noisy, quantised sensors), ``ground_truth()`` the
 exact state; ``Plant.description`` (a ``PlantDescription``) what it read from
 its model, read-only. Actuation models: Hill muscles (MuJoCo), McKibben PAMs
-(``pam_static_force`` and pressure dynamics in C++), position servos, torque
-motors; every command passes a dead time. ``ConfigurationCheck(plant)``
+(``pam_static_force`` and pressure dynamics in C++), position servos, PID
+joint servos (a PID in C++ at every physics step), torque motors; every
+command passes a dead time. ``Plant.geom_shape(name)`` (a ``GeomShape``)
+is a geom's shape as the model states it. ``ConfigurationCheck(plant)``
 poses a copy of the nominal model at a joint configuration (collisions,
 marker poses) without touching the plant; ``SiteKinematics(plant, site)``
 gives a site's position and Jacobian on such a copy (forward kinematics).
@@ -15,6 +17,7 @@ from ._core.sim import (  # noqa: F401
     ConfigurationCheck,
     ConfigurationReport,
     DynamicsSample,
+    GeomShape,
     GroundTruth,
     Marker,
     Observation,

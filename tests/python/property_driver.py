@@ -464,6 +464,7 @@ FACTORIES = {
     sim.PamConfig: [lambda: sim.PamConfig(), lambda: plant("arm4_pam8").pam_params(0)],
     sim.ConfigurationCheck: [lambda: sim.ConfigurationCheck(plant(CAMERA_MODEL))],
     sim.SiteKinematics: [lambda: sim.SiteKinematics(plant("arm4_reach"), "grasp_center")],
+    sim.GeomShape: [lambda: plant("arm4_reach").geom_shape("thumb")],
     sim.ConfigurationReport: [lambda: sim.ConfigurationCheck(plant(CAMERA_MODEL)).check(np.zeros(6))],
     sim.SensorNoise: [lambda: sim.SensorNoise(), lambda: sim.SensorNoise(joint_position_std=0.01)],
     vis.AprilTagTracker: [_tracker],

@@ -30,7 +30,7 @@ def test_box_demonstrations_go_over_the_rim_and_end_at_rest_on_the_target():
     scene.restore()
     demos = dr.demonstrations(scene, np.random.default_rng(0))
     assert len(demos) == 4
-    rim = sc.BOX_WALL_TOP + 0.40  # the table top is at 0.40 m
+    rim = scene.geometry.box_wall_top + 0.40  # the table top is at 0.40 m
     for d in demos:
         assert d.x.shape == (cfg.controller.steps, 3)
         assert d.success

@@ -206,6 +206,22 @@ def test_pid_servos_hold_a_target_against_gravity():
     assert np.abs(q - target).max() < 1e-4  # the integral term removes the gravity sag
 
 
+def test_geom_shape_is_the_models_geometry():
+    plant = sim.Plant("arm4_reach")
+    wall = plant.geom_shape("box_wall_px")
+    assert isinstance(wall, sim.GeomShape)
+    assert (wall.type, wall.body) == ("box", "box")
+    np.testing.assert_allclose(wall.size, [0.003, 0.055, 0.03])
+    np.testing.assert_allclose(wall.pos, [0.053, 0.0, 0.03])
+    thumb = plant.geom_shape("thumb")  # fromto 0 0.022 -0.19 .. 0 0.022 -0.245, radius 7 mm
+    assert (thumb.type, thumb.body) == ("capsule", "forearm")
+    np.testing.assert_allclose(thumb.size[:2], [0.007, 0.0275])
+    np.testing.assert_allclose(thumb.pos, [0.0, 0.022, -0.2175])
+    assert plant.geom_shape("table_top").body == "world"
+    with pytest.raises(ValueError, match="no geom 'nope'.*box_floor"):
+        plant.geom_shape("nope")
+
+
 def test_benchmark_runs_on_its_quick_setting(tmp_path):
     import json
     import subprocess

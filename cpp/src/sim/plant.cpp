@@ -362,6 +362,42 @@ std::vector<std::pair<std::string, std::string>> Plant::contact_pairs() const {
   return out;
 }
 
+int Plant::geom_id(const std::string& name) const {
+  const int g = mj_name2id(model_.get(), mjOBJ_GEOM, name.c_str());
+  if (g >= 0) return g;
+  std::string known;
+  for (int i = 0; i < model_->ngeom; ++i) {
+    const std::string n = name_of(*model_, mjOBJ_GEOM, i);
+    if (!n.empty()) known += (known.empty() ? "" : ", ") + n;
+  }
+  throw_argument_error("geom", "no geom '" + name + "'; known: " + (known.empty() ? "none" : known));
+}
+
+GeomShape Plant::geom_shape(const std::string& geom) const {
+  const mjModel& m = *model_;
+  const int g = geom_id(geom);
+  GeomShape out;
+  switch (m.geom_type[g]) {
+    case mjGEOM_PLANE: out.type = "plane"; break;
+    case mjGEOM_HFIELD: out.type = "hfield"; break;
+    case mjGEOM_SPHERE: out.type = "sphere"; break;
+    case mjGEOM_CAPSULE: out.type = "capsule"; break;
+    case mjGEOM_ELLIPSOID: out.type = "ellipsoid"; break;
+    case mjGEOM_CYLINDER: out.type = "cylinder"; break;
+    case mjGEOM_BOX: out.type = "box"; break;
+    case mjGEOM_MESH: out.type = "mesh"; break;
+    default: out.type = "other"; break;
+  }
+  for (int k = 0; k < 3; ++k) {
+    out.size[k] = m.geom_size[3 * g + k];
+    out.pos[k] = m.geom_pos[3 * g + k];
+  }
+  for (int k = 0; k < 4; ++k) out.quat[k] = m.geom_quat[4 * g + k];
+  const int b = m.geom_bodyid[g];
+  out.body = b == 0 ? "world" : name_of(m, mjOBJ_BODY, b);
+  return out;
+}
+
 int Plant::body_id(const std::string& name) const {
   const int b = mj_name2id(model_.get(), mjOBJ_BODY, name.c_str());
   if (b > 0) return b;  // 0 is the world, which cannot move

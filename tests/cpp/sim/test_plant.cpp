@@ -390,6 +390,26 @@ TEST(Plant, SetJointPositionsPlacesTheArmAndChecksRanges) {
   EXPECT_THROW(p.set_joint_positions(Vector::Zero(3)), std::invalid_argument);
 }
 
+TEST(Plant, GeomShapeIsTheModelsGeometryAndNamesUnknownGeoms) {
+  Plant p("arm4_reach");
+  const GeomShape finger = p.geom_shape("finger_index");  // fromto 0.008 -0.021 -0.2 .. -0.25, radius 6 mm
+  EXPECT_EQ(finger.type, "capsule");
+  EXPECT_EQ(finger.body, "forearm");
+  EXPECT_NEAR(finger.size[0], 0.006, 1e-12);
+  EXPECT_NEAR(finger.size[1], 0.025, 1e-12);
+  EXPECT_NEAR(finger.pos[1], -0.021, 1e-12);
+  EXPECT_NEAR(finger.pos[2], -0.225, 1e-12);
+  EXPECT_EQ(p.geom_shape("floor").type, "plane");
+  EXPECT_EQ(p.geom_shape("floor").body, "world");
+  try {
+    p.geom_shape("nope");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no geom 'nope'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("thumb"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Plant, AnUnstableSimulationRaisesInsteadOfResettingSilently) {
   Plant p("arm2_muscle4");
   p.step(Vector::Zero(4));

@@ -123,6 +123,17 @@ struct GroundTruth {
   DynamicsSample dynamics;        // of the last physics step
 };
 
+// A geom's shape as the model states it: what an experiment judges against
+// (a box's walls, a hand's fork) read from the model instead of restated.
+struct GeomShape {
+  std::string type;     // "plane", "sphere", "capsule", "ellipsoid", "cylinder", "box", "mesh", ...
+  Eigen::Vector3d size; // MuJoCo's size: box half-extents; sphere radius; capsule and
+                        // cylinder radius, half-length (along the geom's z); plane half-extents
+  Eigen::Vector3d pos;  // in its body's frame, m (a capsule's centre between its ends)
+  Eigen::Vector4d quat; // in its body's frame, w x y z
+  std::string body;     // the body it is on ("world" for the world's own geoms)
+};
+
 class Plant {
  public:
   // `model` is a bundled model name or a path to an MJCF file (model_files.h);
@@ -247,6 +258,10 @@ class Plant {
   std::pair<Vector, Vector> body_pose(const std::string& body) const;
   // The geom name pairs in contact now (each pair once, MuJoCo's geom order).
   std::vector<std::pair<std::string, std::string>> contact_pairs() const;
+  // The model's shape of geom `geom` (not live: faults move bodies, not
+  // geoms in their bodies). An unknown name raises std::invalid_argument
+  // listing the model's named geoms.
+  GeomShape geom_shape(const std::string& geom) const;
   // Releases every joint, removes every body offset, restores the payload
   // and every equality constraint's activity as the model states it.
   void clear_faults();
@@ -276,6 +291,7 @@ class Plant {
   int body_id(const std::string& name) const;
   int equality_id(const std::string& name) const;
   int site_id(const std::string& name) const;
+  int geom_id(const std::string& name) const;
 
   // The MJCF file a plant loads (find_model's answer).
   struct ModelFile {

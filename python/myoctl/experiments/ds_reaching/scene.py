@@ -3,22 +3,18 @@ model, inverse kinematics for the teacher and the starts, the grasp pose, the
 start grid and the success checks (all judged in the simulator)."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ... import sim
 from .config import DsReachingConfig
 
-BOX_HALF = 0.055        # m: half the box's outer width (arm4_reach: inside 10 x 10 cm, walls 3 mm)
-BOX_INNER_HALF = 0.050  # m
-BOX_WALL_TOP = 0.06     # m above the box body's origin (the table top)
-OBJECT_HALF = 0.015     # m: the carried cube's half edge
-PIECE_XY = np.array([0.26, 0.0])
-BOX_AWAY = (-0.3, -0.7)
+BOX_AWAY = (-0.3, -0.7)  # m: where the grasp task puts the box (off the table, out of reach)
 START_CLEARANCE = 0.06  # m: starts are at least this far from the box's walls (a hand does not start against them)
-DROP_POSTURE = np.array([0.0, 1.5, 0.0, 0.0])  # the arm out sideways: the hand beyond the table's -y edge  # m: where the grasp task puts the box (off the table, out of reach)
-FORK_HALF_GAP = 0.015   # m: half the gap between the fingers' and the thumb's surfaces (arm4_reach)
-FORK_Z = (-0.25, -0.19)  # m: the fork's extent along the forearm, forearm frame
-FORK_HALF_DEPTH = 0.02  # m: across the fork's plane, forearm x
+DROP_POSTURE = np.array([0.0, 1.5, 0.0, 0.0])  # the arm out sideways: the hand beyond the table's -y edge
+FORK_HALF_DEPTH = 0.02  # m: the grasp check's tolerance across the fork's plane (forearm x), a criterion
+FINGER_GEOMS = ("finger_index", "finger_middle")
 HAND_GEOMS = ("hand_geom", "finger_index", "finger_middle", "thumb", "forearm_geom", "upper_arm_geom")
 
 
@@ -29,12 +25,46 @@ def quat_matrix(q: np.ndarray) -> np.ndarray:
                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 
 
+@dataclass(frozen=True)
+class SceneGeometry:
+    """What the experiment judges against, read from the model's geoms (Plant.geom_shape) rather than
+    restated: the box (its floor plate's half-width, the walls' inner faces and top above the table), the
+    carried cube, the piece's place, and the hand's fork (the gap between the fingers' and the thumb's
+    surfaces, and the fork's extent along the forearm, in the forearm's frame). Metres."""
+
+    box_half: float
+    box_inner_half: float
+    box_wall_top: float
+    box_target_height: float
+    object_half: float
+    piece_xy: np.ndarray
+    fork_half_gap: float
+    fork_z: tuple
+
+    @staticmethod
+    def of(plant) -> "SceneGeometry":
+        wall = plant.geom_shape("box_wall_px")
+        thumb = plant.geom_shape("thumb")
+        fingers = [plant.geom_shape(g) for g in FINGER_GEOMS]
+        fork = [thumb, *fingers]  # capsules along the forearm's z
+        return SceneGeometry(
+            box_half=float(plant.geom_shape("box_floor").size[0]),
+            box_inner_half=float(wall.pos[0] - wall.size[0]),
+            box_wall_top=float(wall.pos[2] + wall.size[2]),
+            box_target_height=float(plant.site_position("target_box")[2] - plant.body_pose("box")[0][2]),
+            object_half=float(plant.geom_shape("object_geom").size[0]),
+            piece_xy=np.asarray(plant.body_pose("chess_piece")[0][:2], float).copy(),
+            fork_half_gap=float(min([thumb.pos[1] - thumb.size[0]] + [-(f.pos[1] + f.size[0]) for f in fingers])),
+            fork_z=(float(min(g.pos[2] - g.size[1] for g in fork)), float(max(g.pos[2] + g.size[1] for g in fork))))
+
+
 class Scene:
-    """One plant and its kinematic model of the end effector."""
+    """One plant, its kinematic model of the end effector, and the scene's geometry."""
 
     def __init__(self, cfg: DsReachingConfig, seed: int):
         self.cfg = cfg
         self.plant = sim.Plant(cfg.scene.model, seed=seed)
+        self.geometry = SceneGeometry.of(self.plant)  # at home: the piece on its place, the box unmoved
         self.kin = sim.SiteKinematics(self.plant, cfg.scene.end_effector)
         self.check = sim.ConfigurationCheck(self.plant)
         self.lo = np.asarray(self.plant.command_min, float)
@@ -147,8 +177,9 @@ class Scene:
         pos, _ = self.plant.body_pose("object")
         box, _ = self.plant.body_pose("box")
         d = pos - box
-        inside = BOX_INNER_HALF - OBJECT_HALF + 0.005  # a little slack: it may rest against a wall
-        return bool(abs(d[0]) < inside and abs(d[1]) < inside and d[2] < BOX_WALL_TOP)
+        g = self.geometry
+        inside = g.box_inner_half - g.object_half + 0.005  # a little slack: it may rest against a wall
+        return bool(abs(d[0]) < inside and abs(d[1]) < inside and d[2] < g.box_wall_top)
 
     def piece_state(self, piece_start: np.ndarray) -> dict:
         pos, quat = self.plant.body_pose("chess_piece")
@@ -156,7 +187,8 @@ class Scene:
         fore_pos, fore_quat = self.plant.body_pose("forearm")
         R = quat_matrix(fore_quat)
         stem = R.T @ (np.asarray(self.plant.site_position("target_piece")) - fore_pos)
-        between = bool(abs(stem[1]) < FORK_HALF_GAP and FORK_Z[0] < stem[2] < FORK_Z[1]
+        g = self.geometry
+        between = bool(abs(stem[1]) < g.fork_half_gap and g.fork_z[0] < stem[2] < g.fork_z[1]
                        and abs(stem[0]) < FORK_HALF_DEPTH)
         return {"tilt_deg": tilt, "moved_m": float(np.linalg.norm(pos[:2] - piece_start[:2])),
                 "between_thumb_and_fingers": between}
@@ -217,8 +249,9 @@ def start_grid(scene: Scene, n: int) -> np.ndarray:
     for x in xs:
         for y in ys:
             p = np.array([x, y, c.start_height_m])
-            near_box = scene.cfg.task == "box" and np.max(np.abs(p[:2] - box_xy)) < BOX_HALF + START_CLEARANCE
-            if near_box or np.linalg.norm(p[:2] - PIECE_XY) < 0.06:
+            near_box = (scene.cfg.task == "box"
+                        and np.max(np.abs(p[:2] - box_xy)) < scene.geometry.box_half + START_CLEARANCE)
+            if near_box or np.linalg.norm(p[:2] - scene.geometry.piece_xy) < 0.06:
                 continue
             q, err = scene.ik(p, scene.home, posture=scene.home)
             if err < 2e-3 and not scene.collides(q):

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .scene import BOX_HALF, BOX_WALL_TOP, Scene
+from .scene import Scene
 
 
 @dataclass
@@ -44,8 +44,9 @@ def via_point(scene: Scene, start_x: np.ndarray, target: np.ndarray, rng: np.ran
         centre = target[:2]
         d = start_x[:2] - centre
         d = d / max(np.linalg.norm(d), 1e-9)
-        rim = centre + BOX_HALF * d
-        top = target[2] - 0.12 + BOX_WALL_TOP  # target_box is 12 cm above the box's floor
+        g = scene.geometry
+        rim = centre + g.box_half * d
+        top = target[2] - g.box_target_height + g.box_wall_top  # the rim's height
         via = np.array([rim[0], rim[1], top + t.clearance_m])
         approach = "over_rim"
     else:

@@ -50,11 +50,15 @@ Matrix time_rows(const MatrixRef& X, const MatrixRef& Y, Timed timed, After afte
   for (Index i = 0; i < X.rows(); ++i) {
     x = X.row(i).transpose();
     y = Y.row(i).transpose();
-    const double cpu0 = thread_cpu ? thread_cpu_seconds() : 0.0;
+    // The thread-CPU reads nest inside the wall-clock ones, so a call's
+    // thread-CPU time never includes time outside its wall time (a vCPU
+    // stolen between two reads counts on both clocks or on neither).
     Timer timer;
+    const double cpu0 = thread_cpu ? thread_cpu_seconds() : 0.0;
     timed(x, y);
+    const double cpu1 = thread_cpu ? thread_cpu_seconds() : 0.0;
     t(i, 0) = timer.seconds();
-    if (thread_cpu) t(i, 1) = thread_cpu_seconds() - cpu0;
+    if (thread_cpu) t(i, 1) = cpu1 - cpu0;
     after();
   }
   return t;

@@ -53,6 +53,14 @@ bool IncrementalGP::refactor_pending() const { return job_ != nullptr && job_->a
 
 void IncrementalGP::start_background_refactor() {
   RefactorJob& job = *job_;
+  // The last worker ends once it sees its log closed at the swap, usually
+  // long before (a drift check may ask for a rebuild a few updates after a
+  // swap, or the worker thread may not have run since: then this waits for
+  // its last instructions). It must have ended before the flags below are
+  // reset, or it would see its log open again and wait on it for ever. Its
+  // error, if any, was rethrown at the swap; a result already adopted has
+  // none.
+  if (job.result.valid()) job.result.wait();
   const Index n = n_;
   job.n = n;
   job.X.topRows(n) = X_.topRows(n);
@@ -63,11 +71,6 @@ void IncrementalGP::start_background_refactor() {
     job.closing = job.discard = job.fitted = false;
   }
   job.age = 0;
-  // The last worker returned when its log was closed at the swap, usually
-  // long before (a drift check may ask for a rebuild a few updates after a
-  // swap: then this waits for that thread's last instructions). Its error,
-  // if any, was rethrown at the swap; a result already adopted has none.
-  if (job.result.valid()) job.result.wait();
   // The worker reads the job's kernel, settings and copies, which the
   // caller's thread does not touch until it has taken the result, and the
   // log and `fresh` under the job's lock.

@@ -194,6 +194,23 @@ TEST(IncrementalGPBackground, ASwapInAPacedLoopNeitherWaitsNorTouchesTheHeap) {
   EXPECT_EQ(g.refactor_wait_seconds(), 0.0);
 }
 
+// A rebuild that starts right after a swap (refactor_every = lag + 1) must
+// not reopen the log of the worker that is still ending: it would wait on it
+// for ever, and the start would wait for that worker (a hang the CI dry run
+// found under load). Thousands of back-to-back rebuilds, each checked.
+TEST(IncrementalGPBackground, BackToBackRebuildsNeverHang) {
+  for (const Index lag : {1, 2}) {
+    IncrementalGPConfig s = config(UpdateMode::kInverse, DropPolicy::kOldest, lag);
+    s.max_points = 12;
+    s.refactor_every = lag + 1;
+    IncrementalGP g(kernel4(), s);
+    IncrementalGP blocking(kernel4(), config(UpdateMode::kInverse, DropPolicy::kOldest, 0));
+    Driver d;
+    for (int t = 0; t < 3000; ++t) d.next(g, blocking);
+    EXPECT_GT(g.n_refactors(), 3000 / (lag + 2)) << "lag " << lag;
+  }
+}
+
 TEST(IncrementalGPBackground, TheLagIsRangeChecked) {
   IncrementalGPConfig s = config(UpdateMode::kInverse, DropPolicy::kOldest, -1);
   EXPECT_THROW(

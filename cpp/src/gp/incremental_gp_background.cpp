@@ -136,14 +136,7 @@ void IncrementalGP::finish_background_refactor_if_due() {
   // on the log (or about to be) and touches `fresh` no more once the log is
   // closed: the fresh model is taken now, without waiting for its thread to
   // wake up and end. Otherwise the worker finishes the log, then ends.
-  bool caught_up;
-  {
-    std::lock_guard<std::mutex> lock(job.mu);
-    caught_up = job.fitted && job.count == 0;
-    job.closing = true;
-  }
-  job.logged.notify_one();
-  if (!caught_up) {
+  if (!close_background_log(false)) {
     // Waiting happens only when the updates come faster than real time (a
     // simulation run flat out) or the machine is overloaded: timed apart.
     Timer wait;
@@ -163,14 +156,17 @@ void IncrementalGP::finish_background_refactor_if_due() {
   swapped_ = true;
 }
 
-void IncrementalGP::close_background_log(bool discard) {
+bool IncrementalGP::close_background_log(bool discard) {
   RefactorJob& job = *job_;
+  bool caught_up;
   {
     std::lock_guard<std::mutex> lock(job.mu);
+    caught_up = job.fitted && job.count == 0;
     job.closing = true;
     job.discard = discard;
   }
   job.logged.notify_one();
+  return caught_up;
 }
 
 void IncrementalGP::adopt_factorisation(IncrementalGP& fresh) {

@@ -302,7 +302,9 @@ class IncrementalGP final : public OnlineRegressor {
   // At the start of an add/replace/remove, after its checks: the swap, when
   // the rebuild in flight is due (its `refactor_lag`-th update).
   void finish_background_refactor_if_due();
-  void close_background_log(bool discard);  // no more operations; `discard`: stop replaying
+  // No more operations; `discard`: stop replaying. Returns whether the worker
+  // had fitted and applied every logged operation (it touches `fresh` no more).
+  bool close_background_log(bool discard);
   void cancel_background_refactor();
   void log_for_background(int kind, Index position, const VectorRef& x, const VectorRef& y);
   void adopt_factorisation(IncrementalGP& fresh);

@@ -80,3 +80,54 @@ def test_the_six_dof_arm_learns_its_chain_from_scratch():
             found = t + 1
             break
     assert found is not None, bs.structure_of(scheme) if scheme.has_structure else "no structure"
+
+
+class _Arm:
+    """What _apply_event needs of the experiment's Robot: the plant and a move that lets the servos settle."""
+
+    def __init__(self):
+        from myoctl import sim
+        self.plant = sim.Plant("manipulator6_markers", seed=0)
+
+    def move(self, q):
+        for _ in range(300):
+            self.plant.step(q)
+
+
+@pytest.mark.parametrize("refault", ["same", "where_it_is"])
+def test_the_same_failure_again_blocks_the_joint_at_the_first_blocks_angle(refault):
+    run_module = __import__("myoctl.experiments.body_scheme.run", fromlist=["_apply_event"])
+    cfg = with_overrides(bs.PRESETS["blocked_joint"], {"scenario.refault": refault})
+    arm = _Arm()
+    j = list(arm.plant.joint_names).index(cfg.scenario.fault_joint)
+    angle = lambda: float(arm.plant.ground_truth().joint_positions[j])  # noqa: E731
+    q = np.zeros(arm.plant.n_joints)
+    q[j] = 0.6
+    arm.move(q)
+    blocked_at = {}
+    run_module._apply_event(arm, cfg, 0, blocked_at)  # the fault
+    first = angle()
+    assert blocked_at["angle"] == pytest.approx(first)
+    run_module._apply_event(arm, cfg, 1, blocked_at)  # the repair
+    q[j] = -0.6
+    arm.move(q)
+    assert abs(angle() - first) > 1.0
+    run_module._apply_event(arm, cfg, 2, blocked_at)  # the fault again
+    q[j] = 0.0
+    arm.move(q)  # commanded elsewhere: the joint stays where it was blocked
+    if refault == "same":
+        assert angle() == pytest.approx(first, abs=0.01)
+    else:
+        assert angle() == pytest.approx(-0.6, abs=0.05)
+
+
+def test_a_remembered_structure_recalled_within_the_failing_sample_counts_as_noticed():
+    # With the joint blocked again at the first block's angle, the structure that explained the first
+    # failure is recalled as the structure in use turns invalid: the scheme may never be without a valid
+    # structure, yet it noticed the failure (the structure changed) and recovered.
+    cfg = small(bs.PRESETS["blocked_joint"], **{"scenario.samples": 150, "scenario.event_times": (40, 80, 120)})
+    r = bs.run(cfg, seed=2)
+    m = r["metrics"]
+    assert m["failures_noticed"] == 2
+    assert m["detected_after_failure_again"] >= 0
+    assert m["recovery_after_failure_again"] < 150 - 120

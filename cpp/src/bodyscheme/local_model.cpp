@@ -70,10 +70,11 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
     if (static_cast<int>(test_.size()) > config_.test_window) test_.pop_front();
     scored = s;
   }
-  if (established_ && !valid() && last_samples_all(config_.min_test, true)) {
-    // Recall: the body is back in the state this frozen model describes.
-    // The older test errors belong to the other state; keep the recent ones.
-    while (static_cast<int>(test_.size()) > config_.min_test) test_.pop_front();
+  if (established_ && !valid() && last_samples_all(config_.change_samples, true)) {
+    // Recall: the body is back in the state this frozen model describes,
+    // shown by as many samples in a row as noticed the change. The older
+    // test errors belong to the other state; keep the recent ones.
+    while (static_cast<int>(test_.size()) > config_.change_samples) test_.pop_front();
   }
   const bool now_valid = valid();
   if (now_valid) established_ = true;
@@ -168,7 +169,10 @@ bool LocalModel::last_samples_all(int k, bool within) const {
 
 bool LocalModel::valid() const {
   const TestError t = test_error();
-  return t.n >= config_.min_test && !last_samples_all(config_.change_samples, false) &&
+  // An established model has been valid on min_test samples before: after a
+  // recall, the change_samples that recalled it suffice.
+  const int needed = established_ ? std::min(config_.min_test, config_.change_samples) : config_.min_test;
+  return t.n >= needed && !last_samples_all(config_.change_samples, false) &&
          t.inlier_fraction() >= config_.min_inlier_fraction && t.translation < config_.threshold_translation() &&
          t.rotation < config_.threshold_rotation();
 }

@@ -121,17 +121,19 @@ TEST(LocalModel, FreezesWhenTheJointBlocksAndIsValidAgainWhenReleased) {
   feed(m, chain, rng, 15);
   EXPECT_FALSE(m.valid());
   EXPECT_EQ(m.predict(Vector::Constant(2, -0.4)).position, frozen.position);  // not retrained
-  // Released: recalled as soon as its last min_test predictions are within
-  // the thresholds, not after its whole test window has flushed.
+  // Released: recalled as soon as its last change_samples predictions are
+  // within the thresholds (as many as noticed the block), not after its
+  // whole test window has flushed.
   chain.release(1);
   int recalled = -1;
   for (int t = 0; t < 15 && recalled < 0; ++t) {
     feed(m, chain, rng, 1);
     if (m.valid()) recalled = t + 1;
   }
-  // (min_test samples in a row within the thresholds; noise can cost one or two more)
-  EXPECT_GE(recalled, m.config().min_test);
-  EXPECT_LE(recalled, m.config().min_test + 5);
+  // (change_samples in a row within the thresholds; noise can cost one more)
+  ASSERT_LT(m.config().change_samples + 1, m.config().min_test);  // so the test tells the two apart
+  EXPECT_GE(recalled, m.config().change_samples);
+  EXPECT_LE(recalled, m.config().change_samples + 1);
   EXPECT_LT(m.test_error().n, 15);  // the failure-era errors were dropped
 }
 

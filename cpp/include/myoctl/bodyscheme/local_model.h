@@ -34,9 +34,10 @@
 // change is noticed within change_samples samples, not after the window's
 // mean has caught up with it.
 // A model is established once it has been valid. A frozen model is recalled
-// (valid again at once) when each of its last min_test samples is predicted
-// within the thresholds: its older test errors, from the other body state,
-// are then dropped from the window.
+// (valid again at once) when each of its last change_samples samples is
+// predicted within the thresholds (the same evidence, mirrored, that noticed
+// the change; min_test applies to a model never yet valid): its older test
+// errors, from the other body state, are then dropped from the window.
 //
 // Cost: add() refits two GPs of at most train_window points, O(W³) and
 // allocating; predict() is O(W |A|) and allocates its result.

@@ -7,6 +7,7 @@ from ...config import Config, setting, with_overrides
 
 KINDS = ("fig7", "failure")
 FAULTS = ("block_joint", "deform_link", "tool")
+REFAULTS = ("same", "where_it_is")
 NOISE_LEVELS = ("vision", "paper")
 
 
@@ -89,6 +90,12 @@ class ScenarioConfig(Config):
                          doc="block_joint: the fault joint is blocked where it is; deform_link / tool: the fault "
                              "body is offset by fault_offset_m and turned by fault_angle_deg about fault_axis")
     fault_joint: str = setting("joint6", doc="the joint block_joint blocks (the end effector's)")
+    refault: str = setting("same", choices=REFAULTS,
+                           doc="block_joint at event_times[2] (Table I's 'same failure again'): same = the fault "
+                               "joint is first moved to the angle it was blocked at the first time, then blocked "
+                               "(the body returns to the failed state it had; our reading of 'same'); "
+                               "where_it_is = blocked wherever it is then (another body state, which no "
+                               "remembered model describes)")
     fault_body: str = setting("link6", doc="the body deform_link and tool offset")
     fault_offset_m: tuple[float, float, float] = setting((0.0, 0.0, 0.05), unit="m", range="[-1, 1]",
                                                          doc="offset of the fault body in its parent's frame")

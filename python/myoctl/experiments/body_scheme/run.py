@@ -264,14 +264,21 @@ def run_fig7(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> dict
     return {"metrics": metrics, "traces": {"prediction": prediction, "control": control, "perception": perception}}
 
 
-def _apply_event(robot: Robot, cfg: BodySchemeExperimentConfig, event: int) -> None:
-    """event 0 and 2: the fault; 1: the repair."""
+def _apply_event(robot: Robot, cfg: BodySchemeExperimentConfig, event: int, blocked_at: dict) -> None:
+    """event 0 and 2: the fault; 1: the repair. blocked_at keeps the angle the first block held the joint at
+    (scenario.refault = "same" moves the joint back there before blocking it again)."""
     sc, p = cfg.scenario, robot.plant
     if event == 1:
         p.clear_faults()
         return
     if sc.fault == "block_joint":
+        j = list(p.joint_names).index(sc.fault_joint)
+        if event == 2 and sc.refault == "same":
+            q = np.asarray(p.ground_truth().joint_positions, float).copy()
+            q[j] = blocked_at["angle"]
+            robot.move(q)
         p.block_joint(sc.fault_joint)
+        blocked_at.setdefault("angle", float(p.ground_truth().joint_positions[j]))
         return
     axis = np.asarray(sc.fault_axis, float)
     if not np.linalg.norm(axis) > 0:
@@ -297,10 +304,12 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
     theta_t, theta_r = scale * noise["ee_sigma_translation_m"], scale * noise["ee_sigma_rotation_rad"]
 
     errors_t, errors_r, within, scored, last_link, valid, sampled, update_s = [], [], [], [], [], [], [], []
+    in_use = []  # the structure's model ids after each sample
     events = list(sc.event_times)
+    blocked_at: dict = {}
     for t in range(sc.samples):
         if t in events:
-            _apply_event(robot, cfg, events.index(t))
+            _apply_event(robot, cfg, events.index(t), blocked_at)
         q, observed, _ = robot.sample()
         ok = observed[0] is not None and observed[ee] is not None
         et = er = float("nan")
@@ -310,21 +319,25 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
         t0 = time.perf_counter()
         report = scheme.observe(q, observed)
         update_s.append(time.perf_counter() - t0)
-        edge = next(e for e in scheme.structure() if ee in (e.from_part, e.to_part))
+        structure = scheme.structure()
+        edge = next(e for e in structure if ee in (e.from_part, e.to_part))
         errors_t.append(et)
         errors_r.append(er)
         scored.append(ok)
         within.append(ok and et < theta_t and er < theta_r)
         last_link.append((edge.model, list(edge.actions)))
         valid.append(scheme.structure_valid)
+        in_use.append(sorted(e.model for e in structure))
         sampled.append(report.models_sampled)
 
     recovery, recovered, detection = [], [], []
     bounds = events + [sc.samples]
     for k, start in enumerate(events):
         got = _recovery(within, scored, start, bounds[k + 1], sc.recovery_hold)
-        # Noticed: the structure in use turned invalid (a local model of it failed its test).
-        detection.append(next((t - start for t in range(start, bounds[k + 1]) if not valid[t]), -1))
+        # Noticed: the structure in use turned invalid (a local model of it failed its test), or was replaced
+        # within the sample that failed it (a remembered structure recalled at once).
+        detection.append(next((t - start for t in range(start, bounds[k + 1])
+                               if not valid[t] or (t > 0 and in_use[t] != in_use[t - 1])), -1))
         # A failure (not the repair) the scheme never noticed was not recovered from: the fault stayed
         # within the thresholds and the scheme did not adapt.
         if k != 1 and detection[-1] < 0:

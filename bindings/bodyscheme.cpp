@@ -106,6 +106,8 @@ void bind_configs(py::module_& m) {
       .def_readwrite("trial_samples", &BodySchemeConfig::trial_samples,
                      ">= 1: samples a new model may learn without being valid before it is dropped")
       .def_readwrite("memory", &BodySchemeConfig::memory, "remembered structures, >= 1")
+      .def_readwrite("score_seed_window", &BodySchemeConfig::score_seed_window,
+                     "True: new models are scored leave-one-out on the samples they are seeded from")
       .def_readwrite("max_models", &BodySchemeConfig::max_models, "pool size limit, >= 1")
       .def_readwrite("start_empty", &BodySchemeConfig::start_empty,
                      "True: no models at construction (an engineered start with add_model)")

@@ -200,7 +200,7 @@ int BodyScheme::sample_across_components() {
       for (const auto& s : subsets) {
         if (static_cast<int>(pool_.size()) >= config_.max_models) return sampled;
         add_model(i, j, s);
-        pool_.back().model->seed(seen);
+        pool_.back().model->seed(seen, config_.score_seed_window);
         ++sampled;
       }
     }

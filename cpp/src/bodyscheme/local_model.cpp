@@ -59,17 +59,7 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   check_actions(a);
   check_pose("z", z);
   std::optional<SampleError> scored;
-  if (trained()) {
-    SampleError s;
-    s.error = error(a, z);
-    const double gate = config_.outlier_factor;
-    s.outlier = s.error.translation > gate * config_.threshold_translation() ||
-                s.error.rotation > gate * config_.threshold_rotation();
-    test_.push_back(s);
-    ++n_scored_;
-    if (static_cast<int>(test_.size()) > config_.test_window) test_.pop_front();
-    scored = s;
-  }
+  if (trained()) scored = record_score(a, z);
   if (established_ && !valid() && last_samples_all(config_.change_samples, true)) {
     // Recall: the body is back in the state this frozen model describes,
     // shown by as many samples in a row as noticed the change. The older
@@ -84,13 +74,41 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   return scored;
 }
 
-void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples) {
+SampleError LocalModel::record_score(const VectorRef& a, const Pose& z) {
+  SampleError s;
+  s.error = error(a, z);
+  const double gate = config_.outlier_factor;
+  s.outlier = s.error.translation > gate * config_.threshold_translation() ||
+              s.error.rotation > gate * config_.threshold_rotation();
+  test_.push_back(s);
+  ++n_scored_;
+  if (static_cast<int>(test_.size()) > config_.test_window) test_.pop_front();
+  return s;
+}
+
+void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool score_leave_one_out) {
   for (std::size_t i = 0; i < samples.size(); ++i) {
     check_actions(samples[i].first);
     check_pose(("samples[" + std::to_string(i) + "]").c_str(), samples[i].second);
   }
   if (samples.empty()) return;
-  for (const auto& [a, z] : samples) push_training(a, z);
+  const std::size_t first = samples.size() > static_cast<std::size_t>(config_.train_window)
+                                ? samples.size() - static_cast<std::size_t>(config_.train_window)
+                                : 0;
+  if (score_leave_one_out && samples.size() - first >= 2) {
+    // Each sample predicted by the model fitted to the others: an
+    // out-of-sample test error for every sample of the window at once.
+    for (std::size_t k = first; k < samples.size(); ++k) {
+      train_.clear();
+      for (std::size_t i = first; i < samples.size(); ++i) {
+        if (i != k) push_training(samples[i].first, samples[i].second);
+      }
+      refit();
+      record_score(samples[k].first, samples[k].second);
+    }
+    train_.clear();
+  }
+  for (std::size_t i = first; i < samples.size(); ++i) push_training(samples[i].first, samples[i].second);
   refit();
 }
 

@@ -160,6 +160,49 @@ TEST(LocalModel, SeedTrainsWithoutScoring) {
   EXPECT_FALSE(fresh.trained());
 }
 
+TEST(LocalModel, SeedScoresEachSampleLeaveOneOutSoARightModelIsValidAtOnce) {
+  const auto chain = noisy_chain();
+  Rng rng(7);
+  std::vector<std::pair<Vector, Pose>> samples;
+  for (int t = 0; t < 15; ++t) {
+    const Vector q = rng.uniform_vector(2, -1.2, 1.2);
+    const auto obs = chain.observe(q, rng);
+    samples.emplace_back(q, relative_transform(*obs[1], *obs[2]));
+  }
+  LocalModel m(1, 2, {1}, 2, noisy_config());
+  m.seed(samples, true);
+  EXPECT_EQ(m.n_train(), 15);
+  ASSERT_EQ(m.test_error().n, 15);
+  EXPECT_TRUE(m.valid());
+  // Each score is the error of a model fitted to the other 14 (the plain
+  // reference: a fresh model seeded without the sample).
+  double translation = 0.0, rotation = 0.0;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    auto others = samples;
+    others.erase(others.begin() + static_cast<std::ptrdiff_t>(k));
+    LocalModel r(1, 2, {1}, 2, noisy_config());
+    r.seed(others);
+    const auto e = r.error(samples[k].first, samples[k].second);
+    translation += e.translation;
+    rotation += e.rotation;
+  }
+  EXPECT_EQ(m.test_error().inliers, 15);
+  EXPECT_NEAR(m.test_error().translation, translation / 15, 1e-12);
+  EXPECT_NEAR(m.test_error().rotation, rotation / 15, 1e-12);
+  // The final fit is the one seed() makes without scoring.
+  LocalModel plain(1, 2, {1}, 2, noisy_config());
+  plain.seed(samples);
+  const Vector probe = Vector::Constant(2, 0.3);
+  EXPECT_EQ(m.predict(probe).position, plain.predict(probe).position);
+  EXPECT_EQ(m.predict(probe).rotation, plain.predict(probe).rotation);
+  // A model on the wrong action is not valid: out of sample, the moving link
+  // is not explained.
+  LocalModel wrong(1, 2, {0}, 2, noisy_config());
+  wrong.seed(samples, true);
+  EXPECT_EQ(wrong.test_error().n, 15);
+  EXPECT_FALSE(wrong.valid());
+}
+
 TEST(LocalModel, ChecksItsArguments) {
   const LocalModelConfig c = noisy_config();
   EXPECT_THROW(LocalModel(1, 1, {}, 2, c), std::invalid_argument);

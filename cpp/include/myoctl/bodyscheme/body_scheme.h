@@ -27,9 +27,11 @@
 //     valid models leave apart, and without a young model (never valid,
 //     scored on fewer than trial_samples samples) still learning, one per
 //     subset of at most max_complexity actions, trained on the samples of
-//     those `patience` steps (LocalModel::seed) and tested on the samples
-//     that follow. Models scored on trial_samples samples without ever being
-//     valid and belonging to no remembered structure are dropped first: a
+//     those `patience` steps (LocalModel::seed), scored leave-one-out on
+//     them (score_seed_window; the paper evaluates on the last |D_test|
+//     samples) and tested on the samples that follow. Models scored on
+//     trial_samples samples without ever being valid and belonging to no
+//     remembered structure are dropped first: a
 //     link that needs more data than the seed window keeps learning for
 //     trial_samples samples instead of being replaced every `patience`.
 // Learning from scratch samples every pair of parts at every complexity up to
@@ -67,6 +69,9 @@ struct BodySchemeConfig {
   int patience = 15;                 // samples without a spanning tree before new models are sampled (>= 1)
   int trial_samples = 60;            // samples a new model may learn without being valid before it is dropped (>= 1)
   int memory = 8;                    // remembered structures (>= 1)
+  bool score_seed_window = true;     // new models are scored leave-one-out on the samples they are
+                                     // seeded from (LocalModel::seed), so a right one is valid at once;
+                                     // false: only on the samples that follow
   int max_models = 4096;             // the pool never holds more (>= 1)
   bool start_empty = false;          // false: sample every pair and subset at construction
   LocalModelConfig local;

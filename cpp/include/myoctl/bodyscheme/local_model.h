@@ -105,11 +105,14 @@ class LocalModel {
   // scored, then learnt as described above. Returns its error if the model
   // could predict it (it had trained before), else nullopt.
   std::optional<SampleError> add(const VectorRef& a, const Pose& z);
-  // Trains on samples without scoring them (a newly sampled model's start
-  // from the recent samples; its test window fills from later samples):
-  // the training window takes the last train_window of them, one refit.
-  // Same checks as add(); nothing changes if one fails.
-  void seed(const std::vector<std::pair<Vector, Pose>>& samples);
+  // Trains on samples (a newly sampled model's start from the recent
+  // samples): the training window takes the last train_window of them, one
+  // refit. With score_leave_one_out (and at least 2 of them), each of those
+  // is first scored as add() scores a sample, predicted by the model fitted
+  // to the others (leave-one-out: every test error out of sample), so the
+  // model can be valid at once; without, its test window fills from later
+  // samples. Same checks as add(); nothing changes if one fails.
+  void seed(const std::vector<std::pair<Vector, Pose>>& samples, bool score_leave_one_out = false);
 
   bool trained() const { return !train_.empty(); }
   bool valid() const;
@@ -139,6 +142,8 @@ class LocalModel {
   Vector select(const VectorRef& a) const;
   void check_actions(const VectorRef& a) const;
   void push_training(const VectorRef& a, const Pose& z);
+  // Scores (a, z) into the test window (error, outlier gate); returns it.
+  SampleError record_score(const VectorRef& a, const Pose& z);
   // A scored sample that is an inlier predicted within both thresholds.
   bool within_thresholds(const SampleError& s) const;
   // The last k test samples exist and are all within (or all not within) the thresholds.

@@ -61,6 +61,11 @@ class LearnerConfig(Config):
     complexity_penalty: float = setting(2.5, range="[0, inf)", doc="per action dependency, in cost units")
     patience: int = setting(15, unit="samples", range="[1, 10000]",
                             doc="samples without a valid structure before new models are sampled (|D_test|)")
+    score_seed_window: bool = setting(True, doc="new models are scored leave-one-out on the patience samples "
+                                                "they are trained on, so a right one is valid at once (the paper "
+                                                "evaluates on the last |D_test| samples; whether in or out of "
+                                                "sample it does not say); false: only on the samples that "
+                                                "follow")
     trial_samples: int = setting(60, unit="samples", range="[1, 100000]",
                                  doc="samples a newly sampled model may learn without being valid before it is "
                                      "dropped")

@@ -167,6 +167,7 @@ def scheme_config(cfg: BodySchemeExperimentConfig, n_parts: int, n_actions: int,
     c.n_parts, c.n_actions, c.root = n_parts, n_actions, 0
     c.max_complexity = min(lc.max_complexity, n_actions)
     c.complexity_penalty, c.patience, c.start_empty = lc.complexity_penalty, lc.patience, start_empty
+    c.score_seed_window = lc.score_seed_window
     c.trial_samples = lc.trial_samples
     loc = c.local
     loc.sigma_translation = lc.threshold_scale * noise["sigma_translation_m"]

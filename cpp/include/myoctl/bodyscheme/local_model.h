@@ -27,10 +27,11 @@
 //      a bent link) is frozen as it was, kept for when the body returns to
 //      the state it describes, not retrained on the changed body.
 // Validity (the paper's test, θ = 3σ): at least min_test samples in the test
-// window, the mean translational error of its inliers < 3 σ_trans, the mean
-// rotational error < 3 σ_rot, at least min_inlier_fraction of them
-// inliers (so a body change whose errors are all outliers is invalid too),
-// and not the last change_samples samples all beyond a threshold: a body
+// window (an established model: min(min_test, change_samples)), the mean
+// translational error of its inliers < 3 σ_trans, the mean rotational
+// error < 3 σ_rot, at least min_inlier_fraction of them inliers (so a
+// body change whose errors are all outliers is invalid too), and not the
+// last change_samples samples all beyond a threshold: a body
 // change is noticed within change_samples samples, not after the window's
 // mean has caught up with it.
 // A model is established once it has been valid. A frozen model is recalled

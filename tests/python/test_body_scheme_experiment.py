@@ -4,6 +4,8 @@ deterministic per seed, and a blocked joint on manipulator6_markers is
 detected within a few samples and repaired by new local models."""
 from __future__ import annotations
 
+import importlib
+
 import numpy as np
 import pytest
 
@@ -96,7 +98,8 @@ class _Arm:
 
 @pytest.mark.parametrize("refault", ["same", "where_it_is"])
 def test_the_same_failure_again_blocks_the_joint_at_the_first_blocks_angle(refault):
-    run_module = __import__("myoctl.experiments.body_scheme.run", fromlist=["_apply_event"])
+    # The package's `run` is the function; the module is imported by name.
+    run_module = importlib.import_module("myoctl.experiments.body_scheme.run")
     cfg = with_overrides(bs.PRESETS["blocked_joint"], {"scenario.refault": refault})
     arm = _Arm()
     j = list(arm.plant.joint_names).index(cfg.scenario.fault_joint)

@@ -41,7 +41,8 @@
 // errors, from the other body state, are then dropped from the window.
 //
 // Cost: add() refits two GPs of at most train_window points, O(W³) and
-// allocating; predict() is O(W |A|) and allocates its result.
+// allocating; seed() with leave-one-out scoring refits W times, O(W⁴);
+// predict() is O(W |A|) and allocates its result.
 //
 // Threading: the const methods may run concurrently; add() needs exclusive
 // access.

@@ -37,6 +37,17 @@ int feed(LocalModel& m, const testing::PlanarChain& chain, Rng& rng, int n) {
   return outliers;
 }
 
+// n babbling samples (actions, Z_12) of link (1, 2) of `chain`, for seed().
+std::vector<std::pair<Vector, Pose>> babble_samples(const testing::PlanarChain& chain, Rng& rng, int n) {
+  std::vector<std::pair<Vector, Pose>> samples;
+  for (int t = 0; t < n; ++t) {
+    const Vector q = rng.uniform_vector(chain.n_joints(), -1.2, 1.2);
+    const auto obs = chain.observe(q, rng);
+    samples.emplace_back(q, relative_transform(*obs[1], *obs[2]));
+  }
+  return samples;
+}
+
 TEST(LocalModel, LearnsARevoluteLinkToWithinTheNoise) {
   const auto chain = noisy_chain();
   Rng rng(1);
@@ -140,12 +151,7 @@ TEST(LocalModel, FreezesWhenTheJointBlocksAndIsValidAgainWhenReleased) {
 TEST(LocalModel, SeedTrainsWithoutScoring) {
   const auto chain = noisy_chain();
   Rng rng(6);
-  std::vector<std::pair<Vector, Pose>> samples;
-  for (int t = 0; t < 40; ++t) {
-    const Vector q = rng.uniform_vector(2, -1.2, 1.2);
-    const auto obs = chain.observe(q, rng);
-    samples.emplace_back(q, relative_transform(*obs[1], *obs[2]));
-  }
+  const auto samples = babble_samples(chain, rng, 40);
   LocalModel m(1, 2, {1}, 2, noisy_config());
   m.seed(samples);
   EXPECT_EQ(m.n_train(), 30);
@@ -163,12 +169,7 @@ TEST(LocalModel, SeedTrainsWithoutScoring) {
 TEST(LocalModel, SeedScoresEachSampleLeaveOneOutSoARightModelIsValidAtOnce) {
   const auto chain = noisy_chain();
   Rng rng(7);
-  std::vector<std::pair<Vector, Pose>> samples;
-  for (int t = 0; t < 15; ++t) {
-    const Vector q = rng.uniform_vector(2, -1.2, 1.2);
-    const auto obs = chain.observe(q, rng);
-    samples.emplace_back(q, relative_transform(*obs[1], *obs[2]));
-  }
+  const auto samples = babble_samples(chain, rng, 15);
   LocalModel m(1, 2, {1}, 2, noisy_config());
   m.seed(samples, true);
   EXPECT_EQ(m.n_train(), 15);

@@ -79,11 +79,16 @@ demo: venv
 # Builds from a copy of the tracked files so the packages land in build/deb/.
 # DEB_OPTIONS adds to DEB_BUILD_OPTIONS, e.g. noddebs (CI: no -dbgsym package,
 # whose xz compression alone is about 45 s here).
+# DEB_NO_DEBUG_INFO=1 compiles without -g (CI: gcc generates the same code
+# with and without -g, and debug information made the bindings compile about
+# 45 % slower here; the packages built for release keep it).
 DEB_OPTIONS ?=
+DEB_NO_DEBUG_INFO ?=
+DEB_FLAGS_ENV := $(if $(DEB_NO_DEBUG_INFO),DEB_CFLAGS_APPEND=-g0 DEB_CXXFLAGS_APPEND=-g0)
 deb: deps
 	rm -rf $(BUILD)/deb && mkdir -p $(BUILD)/deb/myoctl
 	git ls-files -z | xargs -0 cp --parents -t $(BUILD)/deb/myoctl
-	cd $(BUILD)/deb/myoctl && DEB_BUILD_OPTIONS="parallel=$(JOBS) $(DEB_OPTIONS)" dpkg-buildpackage -us -uc -b
+	cd $(BUILD)/deb/myoctl && $(DEB_FLAGS_ENV) DEB_BUILD_OPTIONS="parallel=$(JOBS) $(DEB_OPTIONS)" dpkg-buildpackage -us -uc -b
 	lintian --fail-on error $(BUILD)/deb/*.changes
 
 deb-test: deb

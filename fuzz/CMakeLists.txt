@@ -61,4 +61,6 @@ target_compile_definitions(myoctl_sanitized_core_tests PRIVATE
   MYOCTL_LSAN_DEFAULT_OPTIONS="${MYOCTL_GTEST_LSAN_OPTIONS}"
   MYOCTL_UBSAN_DEFAULT_OPTIONS="${MYOCTL_UBSAN_OPTIONS}")
 target_compile_options(myoctl_sanitized_core_tests PRIVATE -O1)
+include(${PROJECT_SOURCE_DIR}/cmake/test_precompiled_headers.cmake)
+myoctl_precompile_test_headers(myoctl_sanitized_core_tests)
 target_link_libraries(myoctl_sanitized_core_tests PRIVATE myoctl_fuzz_models GTest::gtest_main)

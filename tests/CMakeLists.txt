@@ -34,7 +34,13 @@ include(cpp/ds/tests.cmake)
 
 add_executable(myoctl_tests ${MYOCTL_CPP_TESTS})
 target_link_libraries(myoctl_tests PRIVATE myoctl::myoctl GTest::gtest_main)
-target_compile_options(myoctl_tests PRIVATE -Wall -Wextra)
+# The test files at -O1 whatever the build type: the code they test is the
+# library's, built at the build type's level; the tests' own code (fixtures,
+# references, assertions) compiles about 40 % faster and runs the suite about
+# 7 s slower (32.6 s -> 40.1 s for the binary alone here).
+target_compile_options(myoctl_tests PRIVATE -Wall -Wextra -O1)
+include(${PROJECT_SOURCE_DIR}/cmake/test_precompiled_headers.cmake)
+myoctl_precompile_test_headers(myoctl_tests)
 target_compile_definitions(myoctl_tests PRIVATE MYOCTL_TEST_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 if(MYOCTL_SANITIZE)
   target_sources(myoctl_tests PRIVATE cpp/support/sanitizer_options.cpp)
@@ -46,16 +52,36 @@ endif()
 gtest_discover_tests(myoctl_tests PROPERTIES ENVIRONMENT "${MYOCTL_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 
 if(MYOCTL_BUILD_PYTHON)
-  # The property-based tests (test_properties*.py) are their own ctest test,
-  # so that ctest -j runs them beside the rest of the suite.
+  # Three ctest tests, so that ctest -j runs them beside each other and the
+  # GoogleTest cases: the experiment tests (the runner, sweep and report
+  # framework and every test_*_experiment.py, about 130 s here), the property-
+  # based tests (test_properties*.py) and the rest, the library's bindings.
+  # One pytest process for all of them took 256 s of ctest's 309 s on CI's two
+  # cores.
+  set(MYOCTL_PYTEST_DIR ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  file(GLOB MYOCTL_EXPERIMENT_TESTS CONFIGURE_DEPENDS ${MYOCTL_PYTEST_DIR}/test_*_experiment.py)
+  list(APPEND MYOCTL_EXPERIMENT_TESTS ${MYOCTL_PYTEST_DIR}/test_runner.py
+    ${MYOCTL_PYTEST_DIR}/test_sweep.py ${MYOCTL_PYTEST_DIR}/test_report.py)
+  set(MYOCTL_PYTEST_IGNORE_EXPERIMENTS ${MYOCTL_EXPERIMENT_TESTS})
+  list(TRANSFORM MYOCTL_PYTEST_IGNORE_EXPERIMENTS PREPEND --ignore=)
   add_test(NAME pytest
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
-      --ignore-glob=*/test_properties*.py ${CMAKE_CURRENT_SOURCE_DIR}/python)
+      --ignore-glob=*/test_properties*.py ${MYOCTL_PYTEST_IGNORE_EXPERIMENTS} ${MYOCTL_PYTEST_DIR})
+  add_test(NAME pytest_experiments
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${MYOCTL_EXPERIMENT_TESTS})
   add_test(NAME pytest_properties
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
-      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_properties.py)
-  set_tests_properties(pytest pytest_properties PROPERTIES
-    ENVIRONMENT "${MYOCTL_PYTHON_TEST_ENV}" TIMEOUT 1200)
+      ${MYOCTL_PYTEST_DIR}/test_properties.py)
+  # One BLAS thread per process: ctest runs these three beside each other and
+  # the GoogleTest cases, and a pool of OpenBLAS threads in each would spin on
+  # the same cores.
+  set_tests_properties(pytest pytest_experiments pytest_properties PROPERTIES
+    ENVIRONMENT "${MYOCTL_PYTHON_TEST_ENV};OPENBLAS_NUM_THREADS=1;OMP_NUM_THREADS=1" TIMEOUT 1200)
+  # A fresh build tree has no timings yet: the costs (seconds here) make
+  # ctest start the three long tests first instead of after the short ones.
+  set_tests_properties(pytest_experiments PROPERTIES COST 130)
+  set_tests_properties(pytest PROPERTIES COST 90)
+  set_tests_properties(pytest_properties PROPERTIES COST 60)
   # The package installs where the Python it was built for looks under the
   # prefix (MYOCTL_PYTHON_INSTALL_DIR's default, bindings/CMakeLists.txt).
   add_test(NAME python_install_dir

@@ -34,13 +34,13 @@ else()
   set(MYOCTL_NLOPT_TARGET NLopt::nlopt)
 endif()
 find_package(mujoco 2.2 REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
 find_package(apriltag REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(Threads REQUIRED)
-find_package(ZLIB REQUIRED)          # crc32_z: the archives' checksum (core/archive.h)
+find_package(ZLIB REQUIRED)          # crc32_z: the archives' checksum (core/archive.h); the tag textures' PNGs
 
 # --- where things are installed ----------------------------------------------
 if(SKBUILD)

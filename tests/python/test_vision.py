@@ -9,6 +9,7 @@ import subprocess
 import sys
 import textwrap
 import threading
+import zlib
 
 import numpy as np
 import pytest
@@ -76,6 +77,18 @@ def test_tag_texture_png_and_image(tmp_path):
     path = tmp_path / "t.png"
     vision.make_tag_texture("tag36h11", 3, 320, str(path))
     assert path.read_bytes()[1:4] == b"PNG"
+    # Every chunk's CRC-32 holds (Pillow does not check IDAT's; MuJoCo's loader does).
+    data, at, types = path.read_bytes(), 8, []
+    while at < len(data):
+        n = int.from_bytes(data[at:at + 4], "big")
+        types.append(data[at + 4:at + 8])
+        assert zlib.crc32(data[at + 4:at + 8 + n]) == int.from_bytes(data[at + 8 + n:at + 12 + n], "big")
+        at += 12 + n
+    assert types == [b"IHDR", b"IDAT", b"IEND"]
+    # Decoded by another reader (matplotlib, through Pillow): the same pixels.
+    mpl_image = pytest.importorskip("matplotlib.image")
+    decoded = np.round(mpl_image.imread(str(path)) * 255).astype(np.uint8)
+    assert np.array_equal(decoded, vision.make_tag_image("tag36h11", 3, 320))
     assert vision.tag_texture_name("tag36h11", 10) == "tag36h11_00010.png"
     with pytest.raises(ValueError, match="multiple of 10"):
         vision.make_tag_image("tag36h11", 0, 105)

@@ -8,6 +8,7 @@ set(MYOCTL_VISION_SOURCES
   src/vision/marker_observer.cpp
   src/vision/offscreen_renderer.cpp
   src/vision/osmesa_context.cpp
+  src/vision/png_writer.cpp
   src/vision/pose.cpp
   src/vision/tag_family.cpp
   src/vision/tag_texture.cpp

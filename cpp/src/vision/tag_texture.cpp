@@ -1,12 +1,10 @@
 #include "myoctl/vision/tag_texture.h"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include <cstdio>
 #include <stdexcept>
 
 #include "apriltag_handles.h"
+#include "png_writer.h"
 #include "myoctl/core/errors.h"
 
 namespace myoctl::vision {
@@ -43,16 +41,7 @@ void make_tag_texture(const std::string& family, int id, int pixels, const std::
   if (path.size() < 5 || path.compare(path.size() - 4, 4, ".png") != 0) {
     throw_argument_error("path", "must end in .png, got '" + path + "'");
   }
-  const Image image = make_tag_image(family, id, pixels);
-  const cv::Mat mat(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.data.data()),
-                    static_cast<std::size_t>(image.row_stride()));
-  bool written = false;
-  try {
-    written = cv::imwrite(path, mat);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error("make_tag_texture: cannot write '" + path + "': " + e.what());
-  }
-  if (!written) throw std::runtime_error("make_tag_texture: cannot write '" + path + "'");
+  detail::write_png(make_tag_image(family, id, pixels), path);
 }
 
 std::string tag_texture_name(const std::string& family, int id) {

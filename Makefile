@@ -109,14 +109,18 @@ fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
 	  -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/fuzz/ $(FUZZ_BUILD)/fuzz/corpus $(FUZZ_BUILD)/fuzz/seeds
 
 # JOBS shards of the one binary in parallel (gtest sharding); each shard's
-# log is printed when it fails. Three long numerical checks are left to
+# log is printed when it fails. Five long numerical checks are left to
 # `make test` (and to `make test-sanitize`, which runs everything): under the
-# sanitizers they took 181 s, 86 s and 62 s of the suite's 460 s here, and
-# the code they drive (IncrementalGP's update paths, the Arnoldi iteration,
-# the reservoir's scaling) runs in the suite's shorter tests as well.
+# sanitizers they took 181 s, 86 s, 62 s, 23 s and 20 s here, and the code
+# they drive (IncrementalGP's update paths, the Arnoldi iteration, the
+# reservoir's scaling, PCESN's PCA layer, the warm-up fit of every registered
+# learner) runs in the suite's shorter tests as well. The last two were in one
+# shard, 114 s against the other's 67 s.
 SANITIZE_CORE_SKIP := IncrementalGP.MatchesExactGPAfterTwentyThousandUpdatesAtFiveHundredPoints:$\
   SpectralRadius.ArnoldiMatchesDenseEigenvaluesOnVariedMatrices:$\
-  EchoStateNetwork.ReservoirHasTheRequestedSpectralRadius
+  EchoStateNetwork.ReservoirHasTheRequestedSpectralRadius:$\
+  PCESN.PcaLayerLowersTheOnlineErrorOnCorrelatedInputs:$\
+  WarmupTuning.TunedDefaultsBeatUnitDefaultsOnAStreamWhereTheKernelMatters
 test-sanitize-core: deps $(FUZZ_BUILD)/CMakeCache.txt
 	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target myoctl_sanitized_core_tests
 	@rc=0; pids=(); for i in $$(seq 0 $$(($(JOBS) - 1))); do \

@@ -37,8 +37,11 @@ target_link_libraries(myoctl_tests PRIVATE myoctl::myoctl GTest::gtest_main)
 # The test files at -O1 whatever the build type: the code they test is the
 # library's, built at the build type's level; the tests' own code (fixtures,
 # references, assertions) compiles about 40 % faster and runs the suite about
-# 7 s slower (32.6 s -> 40.1 s for the binary alone here).
-target_compile_options(myoctl_tests PRIVATE -Wall -Wextra -O1)
+# 7 s slower (32.6 s -> 40.1 s for the binary alone here). GCC 12 at -O1
+# inlines Eigen's copies differently and reports -Wmaybe-uninitialized inside
+# Eigen's DenseStorage (seven false positives in the suite); it is off here.
+target_compile_options(myoctl_tests PRIVATE -Wall -Wextra -O1
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 include(${PROJECT_SOURCE_DIR}/cmake/test_precompiled_headers.cmake)
 myoctl_precompile_test_headers(myoctl_tests)
 target_compile_definitions(myoctl_tests PRIVATE MYOCTL_TEST_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -75,11 +75,8 @@ if(MYOCTL_BUILD_PYTHON)
   add_test(NAME pytest_properties
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
       ${MYOCTL_PYTEST_DIR}/test_properties.py)
-  # One BLAS thread per process: ctest runs these three beside each other and
-  # the GoogleTest cases, and a pool of OpenBLAS threads in each would spin on
-  # the same cores.
   set_tests_properties(pytest pytest_experiments pytest_properties PROPERTIES
-    ENVIRONMENT "${MYOCTL_PYTHON_TEST_ENV};OPENBLAS_NUM_THREADS=1;OMP_NUM_THREADS=1" TIMEOUT 1200)
+    ENVIRONMENT "${MYOCTL_PYTHON_TEST_ENV}" TIMEOUT 1200)
   # A fresh build tree has no timings yet: the costs (seconds here) make
   # ctest start the three long tests first instead of after the short ones.
   set_tests_properties(pytest_experiments PROPERTIES COST 130)

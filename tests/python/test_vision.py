@@ -77,7 +77,7 @@ def test_tag_texture_png_and_image(tmp_path):
     path = tmp_path / "t.png"
     vision.make_tag_texture("tag36h11", 3, 320, str(path))
     assert path.read_bytes()[1:4] == b"PNG"
-    # Every chunk's CRC-32 holds (Pillow does not check IDAT's; MuJoCo's loader does).
+    # Every chunk's CRC-32 holds (Pillow, below, does not check IDAT's).
     data, at, types = path.read_bytes(), 8, []
     while at < len(data):
         n = int.from_bytes(data[at:at + 4], "big")

@@ -207,8 +207,11 @@ Threading: not thread-safe; calls on one object are serialised by its lock.
       .def("predict", locked(&LocalModel::predict), py::arg("a"), "Predicted Z_ij (a Pose) at the actions a.")
       .def("error", [](const LocalModel& self, const Vector& a, const py::object& z) {
              const Pose pose = pose_arg(z, "z");
-             ObjectLock<> lock(self);
-             const TransformError e = self.error(a, pose);
+             TransformError e;
+             {
+               ObjectLock<> lock(self);  // releases the GIL: no Python object inside
+               e = self.error(a, pose);
+             }
              return py::make_tuple(e.translation, e.rotation);
            }, py::arg("a"), py::arg("z"), "(translational, rotational) error at a against z, without learning.")
       .def_property_readonly("from_part", locked(&LocalModel::from))

@@ -265,7 +265,10 @@ def strategy_for(typ, ctx):
     elif base == "str":
         s = st.one_of(strings(ctx), st.sampled_from([None, 3]))
     elif base == "object":
+        # A valid Pose too: many `object` parameters take one, and only a
+        # valid argument reaches the code after the checks.
         s = st.one_of(arrays(ctx), strings(ctx), ints, st.dictionaries(st.integers(0, 3), arrays(ctx), max_size=2),
+                      st.sampled_from(range(len(FACTORIES[vis.Pose]))).map(lambda i: make(vis.Pose, i)),
                       st.sampled_from(ctx.objects()) if ctx.objects() else st.none())
     elif base == "**kwargs":
         s = st.dictionaries(st.one_of(st.sampled_from(ctx.kwarg_names), st.text(max_size=6)),

@@ -132,3 +132,14 @@ def test_threads_on_one_scheme_are_serialised():
     in_threads(4, run)
     assert all(scheme.model(i).n_train == 30 for i in scheme.model_ids())
     assert scheme.has_structure
+
+
+def test_local_model_error_of_a_trained_model_is_its_prediction_against_z():
+    """LocalModel.error past its checks (it once built its tuple without the GIL and crashed)."""
+    scheme = bs.BodyScheme(config())
+    babble(scheme, np.random.default_rng(2), 40)
+    m = scheme.model(scheme.structure()[0].model)
+    q = np.array([0.3, -0.6])
+    exact = planar_chain.chain_poses(q)
+    z = bs.relative_transform(exact[m.from_part], exact[m.to_part])
+    assert m.error(q, z) == pytest.approx(bs.transform_error(m.predict(q), z), rel=0, abs=0)

@@ -108,6 +108,9 @@ void bind_configs(py::module_& m) {
       .def_readwrite("memory", &BodySchemeConfig::memory, "remembered structures, >= 1")
       .def_readwrite("score_seed_window", &BodySchemeConfig::score_seed_window,
                      "True: new models are scored leave-one-out on the samples they are seeded from")
+      .def_readwrite("patience_from_first_failure", &BodySchemeConfig::patience_from_first_failure,
+                     "True: patience counts from the first sample of the failing run that made the "
+                     "structure invalid; False: from the sample in which it turned invalid")
       .def_readwrite("max_models", &BodySchemeConfig::max_models, "pool size limit, >= 1")
       .def_readwrite("start_empty", &BodySchemeConfig::start_empty,
                      "True: no models at construction (an engineered start with add_model)")

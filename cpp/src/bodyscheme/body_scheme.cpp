@@ -120,13 +120,24 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
   }
 
   ObserveReport report;
+  const long long t = samples_++;
   for (Entry& e : pool_) {
     const auto& yi = observed[e.model->from()];
     const auto& yj = observed[e.model->to()];
     if (!yi || !yj) continue;
     ++report.models_updated;
     const auto scored = e.model->add(a, relative_transform(*yi, *yj));
-    if (scored && scored->outlier) ++report.outliers;
+    if (!scored) continue;
+    if (scored->outlier) ++report.outliers;
+    // A failing run ends with as many samples in a row within the
+    // thresholds as would recall a frozen model: a blocked joint near its
+    // commanded angle gives a within sample by chance now and then.
+    if (e.model->within_thresholds(*scored)) {
+      if (++e.within_run >= config_.local.change_samples) e.failing_since = -1;
+    } else {
+      e.within_run = 0;
+      if (e.failing_since < 0) e.failing_since = t;
+    }
   }
   recent_.push_back({a, observed});
   if (static_cast<int>(recent_.size()) > config_.patience) recent_.pop_front();
@@ -146,13 +157,24 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
     tree_ = tree;
     structure_valid_ = true;
     without_tree_ = 0;
-    recent_.clear();
     report.tree_found = true;
     // found->layer counts relative complexity; the report gives the models' own.
     report.layer = 0;
     for (int k : found->edges) report.layer = std::max(report.layer, model(ids[k]).complexity());
     remember(tree);
     return report;
+  }
+  if (structure_valid_ && config_.patience_from_first_failure) {
+    // The structure turned invalid in this sample; the body changed at the
+    // first sample of the failing run of one of its models (bounded by the
+    // samples kept: sampling needs them).
+    long long first = t;
+    for (int id : tree_) {
+      for (const Entry& e : pool_) {
+        if (e.id == id && e.failing_since >= 0) first = std::min(first, e.failing_since);
+      }
+    }
+    without_tree_ = static_cast<int>(std::min<long long>(t - first, static_cast<long long>(recent_.size()) - 1));
   }
   structure_valid_ = false;
   // Sampling is adaptation to a changed body: before the first structure
@@ -170,6 +192,7 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
     report.models_dropped = static_cast<int>(before - pool_.size());
     report.models_sampled = sample_across_components();
     without_tree_ = 0;
+    // The next round, if one is needed, learns from the samples after this one.
     recent_.clear();
   }
   return report;

@@ -59,7 +59,10 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   check_actions(a);
   check_pose("z", z);
   std::optional<SampleError> scored;
-  if (trained()) scored = record_score(a, z);
+  if (trained()) {
+    scored = score(a, z);
+    record(*scored);
+  }
   if (established_ && !valid() && last_samples_all(config_.change_samples, true)) {
     // Recall: the body is back in the state this frozen model describes,
     // shown by as many samples in a row as noticed the change. The older
@@ -68,22 +71,30 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   }
   const bool now_valid = valid();
   if (now_valid) established_ = true;
-  if (established_ && (!now_valid || (scored && scored->outlier))) return scored;
+  if (established_ && !now_valid) return scored;
+  // An outlier (a flipped tag pose) is not learnt by a model that predicts
+  // its data: an established one, or a young one whose test window is
+  // mostly inliers. A young model that mispredicts most samples is still
+  // learning the region, and learns them all.
+  if (scored && scored->outlier && (established_ || mostly_inliers())) return scored;
   push_training(a, z);
   refit();
   return scored;
 }
 
-SampleError LocalModel::record_score(const VectorRef& a, const Pose& z) {
+SampleError LocalModel::score(const VectorRef& a, const Pose& z) const {
   SampleError s;
   s.error = error(a, z);
   const double gate = config_.outlier_factor;
   s.outlier = s.error.translation > gate * config_.threshold_translation() ||
               s.error.rotation > gate * config_.threshold_rotation();
+  return s;
+}
+
+void LocalModel::record(const SampleError& s) {
   test_.push_back(s);
   ++n_scored_;
   if (static_cast<int>(test_.size()) > config_.test_window) test_.pop_front();
-  return s;
 }
 
 void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool score_leave_one_out) {
@@ -95,20 +106,42 @@ void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool 
   const std::size_t first = samples.size() > static_cast<std::size_t>(config_.train_window)
                                 ? samples.size() - static_cast<std::size_t>(config_.train_window)
                                 : 0;
-  if (score_leave_one_out && samples.size() - first >= 2) {
+  const std::size_t n = samples.size() - first;
+  std::vector<char> keep(n, 1);  // the samples the fits learn from
+  if (score_leave_one_out && n >= 2) {
     // Each sample predicted by the model fitted to the others: an
-    // out-of-sample test error for every sample of the window at once.
-    for (std::size_t k = first; k < samples.size(); ++k) {
-      train_.clear();
-      for (std::size_t i = first; i < samples.size(); ++i) {
-        if (i != k) push_training(samples[i].first, samples[i].second);
+    // out-of-sample test error for every sample of the window at once. An
+    // outlier among the others (a flipped tag pose) would bias every fit it
+    // is in, so the scoring is repeated without the outliers it found until
+    // they stay the same (a few passes; kMaxPasses bounds the cost).
+    constexpr int kMaxPasses = 3;
+    std::vector<SampleError> scores(n);
+    for (int pass = 0; pass < kMaxPasses; ++pass) {
+      for (std::size_t k = 0; k < n; ++k) {
+        train_.clear();
+        for (std::size_t i = 0; i < n; ++i) {
+          if (i != k && keep[i]) push_training(samples[first + i].first, samples[first + i].second);
+        }
+        if (train_.empty()) {  // every other sample an outlier: score against them all
+          for (std::size_t i = 0; i < n; ++i) {
+            if (i != k) push_training(samples[first + i].first, samples[first + i].second);
+          }
+        }
+        refit();
+        scores[k] = score(samples[first + k].first, samples[first + k].second);
       }
-      refit();
-      record_score(samples[k].first, samples[k].second);
+      std::vector<char> inliers(n);
+      for (std::size_t k = 0; k < n; ++k) inliers[k] = !scores[k].outlier;
+      const bool settled = inliers == keep;
+      if (std::count(inliers.begin(), inliers.end(), 1) > 0) keep = inliers;
+      if (settled) break;
     }
+    for (const SampleError& s : scores) record(s);
     train_.clear();
   }
-  for (std::size_t i = first; i < samples.size(); ++i) push_training(samples[i].first, samples[i].second);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keep[i]) push_training(samples[first + i].first, samples[first + i].second);
+  }
   refit();
 }
 
@@ -173,6 +206,11 @@ TestError LocalModel::test_error() const {
     t.rotation /= t.inliers;
   }
   return t;
+}
+
+bool LocalModel::mostly_inliers() const {
+  const TestError t = test_error();
+  return t.n >= config_.min_test && t.inlier_fraction() >= config_.min_inlier_fraction;
 }
 
 bool LocalModel::within_thresholds(const SampleError& s) const {

@@ -158,6 +158,46 @@ TEST(BodyScheme, DetectsABlockedJointRecoversAndReturnsAfterTheRepair) {
   EXPECT_EQ(sampled, 0);
 }
 
+// After a block that the structure takes `delay` samples to notice (the
+// end effector's marker unseen meanwhile): the samples from the block to
+// the first sampling of new models.
+int samples_to_sampling(bool from_first_failure, int delay, int* detected) {
+  auto chain = noisy_chain(2);
+  BodySchemeConfig c = config_for(chain);
+  c.patience_from_first_failure = from_first_failure;
+  BodyScheme scheme(c);
+  Rng rng(12);
+  babble(scheme, chain, rng, 60);
+  chain.block(1, 0.4);
+  *detected = -1;
+  for (int t = 0; t < 60; ++t) {
+    // Seen for the first change_samples samples, then unseen for `delay`:
+    // the failing run starts at the block, the structure turns invalid at its
+    // change_samples-th scored sample.
+    const Vector q = rng.uniform_vector(2, -1.2, 1.2);
+    auto obs = chain.observe(q, rng);
+    const int k = c.local.change_samples;
+    if (t >= k - 1 && t < k - 1 + delay) obs[2].reset();
+    const ObserveReport r = scheme.observe(q, obs);
+    if (*detected < 0 && !scheme.structure_valid()) *detected = t;
+    if (r.models_sampled > 0) return t;
+  }
+  return -1;
+}
+
+TEST(BodyScheme, PatienceCountsFromTheFirstSampleOfTheFailingRun) {
+  const BodySchemeConfig c;
+  int detected_first = -1, detected_late = -1;
+  const int first = samples_to_sampling(true, 6, &detected_first);
+  const int late = samples_to_sampling(false, 6, &detected_late);
+  // Noticed late either way (the marker unseen), at the same sample.
+  ASSERT_EQ(detected_first, detected_late);
+  ASSERT_GE(detected_first, c.local.change_samples - 1 + 6);
+  // Counted from the block: patience samples after it, not after the notice.
+  EXPECT_EQ(first, c.patience - 1);
+  EXPECT_EQ(late, detected_late + c.patience - 1);
+}
+
 TEST(BodyScheme, AnEngineeredStructurePredictsBeforeItIsValid) {
   const auto chain = noisy_chain(2);
   BodySchemeConfig c = config_for(chain);

@@ -204,6 +204,76 @@ TEST(LocalModel, SeedScoresEachSampleLeaveOneOutSoARightModelIsValidAtOnce) {
   EXPECT_FALSE(wrong.valid());
 }
 
+// 15 samples of a rigid link (joint 1 blocked at 0.4, the model without
+// actions), the one at index 5 a flipped tag.
+std::vector<std::pair<Vector, Pose>> rigid_samples_with_a_flip(Rng& rng) {
+  auto chain = noisy_chain();
+  chain.block(1, 0.4);
+  auto samples = babble_samples(chain, rng, 15);
+  chain.flipped = 1.0;
+  const Vector q = rng.uniform_vector(2, -1.2, 1.2);
+  const auto obs = chain.observe(q, rng);
+  samples[5] = {q, relative_transform(*obs[1], *obs[2])};
+  return samples;
+}
+
+TEST(LocalModel, SeedLeavesAFlippedTagOutOfItsScoresAndItsFit) {
+  Rng rng(8);
+  const auto samples = rigid_samples_with_a_flip(rng);
+  LocalModel m(1, 2, {}, 2, noisy_config());
+  m.seed(samples, true);
+  // The flip biased every leave-one-out fit it was in by ~0.87/14 rad; scored
+  // again without it, the others are inliers and the model is valid.
+  EXPECT_EQ(m.test_error().n, 15);
+  EXPECT_EQ(m.test_error().inliers, 14);
+  EXPECT_TRUE(m.valid());
+  // The final fit is the plain fit without the flip, and n_train says so.
+  auto clean = samples;
+  clean.erase(clean.begin() + 5);
+  LocalModel plain(1, 2, {}, 2, noisy_config());
+  plain.seed(clean);
+  EXPECT_EQ(m.n_train(), 14);
+  const Vector probe = Vector::Constant(2, 0.3);
+  EXPECT_EQ(m.predict(probe).rotation, plain.predict(probe).rotation);
+  EXPECT_EQ(m.predict(probe).position, plain.predict(probe).position);
+  // Trained on the flip as well (no scoring), the rigid link's mean is
+  // rotated toward the flip (about 0.02 rad once re-normalised): against the
+  // exact transform its error is that bias, the clean fit's only the noise.
+  LocalModel biased(1, 2, {}, 2, noisy_config());
+  biased.seed(samples);
+  auto exact = noisy_chain();
+  exact.block(1, 0.4);
+  const auto truth = exact.poses(probe);
+  const Pose z = relative_transform(truth[1], truth[2]);
+  const double bias = biased.error(probe, z).rotation;
+  EXPECT_GT(bias, 0.015);
+  EXPECT_LT(m.error(probe, z).rotation, bias / 3);
+}
+
+TEST(LocalModel, AYoungModelThatPredictsItsDataDoesNotLearnAFlippedTag) {
+  Rng rng(9);
+  auto samples = rigid_samples_with_a_flip(rng);
+  const auto flip = samples[5];
+  samples.erase(samples.begin() + 5);
+  LocalModel m(1, 2, {}, 2, noisy_config());
+  m.seed(samples, true);
+  ASSERT_TRUE(m.valid());
+  ASSERT_FALSE(m.established());  // established in add(), once valid there
+  const Vector probe = Vector::Constant(2, 0.3);
+  const Pose before = m.predict(probe);
+  const auto s = m.add(flip.first, flip.second);
+  ASSERT_TRUE(s && s->outlier);
+  EXPECT_EQ(m.predict(probe).rotation, before.rotation);  // not learnt
+  EXPECT_EQ(m.n_train(), 14);
+  // A model with too few test samples to judge (fewer than min_test) learns
+  // every sample: what it mispredicts may be a region it has not seen yet.
+  LocalModel young(1, 2, {}, 2, noisy_config());
+  young.add(samples[0].first, samples[0].second);
+  const auto s2 = young.add(flip.first, flip.second);
+  ASSERT_TRUE(s2 && s2->outlier);
+  EXPECT_EQ(young.n_train(), 2);
+}
+
 TEST(LocalModel, ChecksItsArguments) {
   const LocalModelConfig c = noisy_config();
   EXPECT_THROW(LocalModel(1, 1, {}, 2, c), std::invalid_argument);

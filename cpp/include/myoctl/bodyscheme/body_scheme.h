@@ -21,7 +21,13 @@
 //     distinct ones), with the models it uses: a body that returns to a state
 //     seen before is explained at once by a frozen model of that state;
 //   - once a structure has been found, after `patience` samples in a row
-//     without a valid spanning tree (the paper's |D_test| = 15), new local
+//     without a valid spanning tree (the paper's |D_test| = 15; with
+//     patience_from_first_failure, our reading, the samples count from the
+//     first of the failing run of a structure model that made the structure
+//     invalid: samples beyond a threshold, a few within among them, ended by
+//     change_samples within in a row. A change is noticed change_samples
+//     samples after it happened, more if markers are unseen meanwhile, and
+//     the body was without a valid structure from its first sample), new local
 //     models are sampled (before the first structure the initial pool just
 //     keeps learning): for every pair of parts across the components the
 //     valid models leave apart, and without a young model (never valid,
@@ -72,6 +78,9 @@ struct BodySchemeConfig {
   bool score_seed_window = true;     // new models are scored leave-one-out on the samples they are
                                      // seeded from (LocalModel::seed), so a right one is valid at once;
                                      // false: only on the samples that follow
+  bool patience_from_first_failure = true;  // patience counts from the first sample of the failing
+                                            // run that made the structure invalid; false: from the
+                                            // sample in which it turned invalid
   int max_models = 4096;             // the pool never holds more (>= 1)
   bool start_empty = false;          // false: sample every pair and subset at construction
   LocalModelConfig local;
@@ -127,6 +136,8 @@ class BodyScheme {
   bool has_structure() const { return !tree_.empty() || config_.n_parts == 1; }
   // Whether the structure in use was valid at the last sample.
   bool structure_valid() const { return structure_valid_; }
+  // Samples counted toward patience (with patience_from_first_failure,
+  // including the failing ones before the structure turned invalid).
   int samples_without_tree() const { return without_tree_; }
   int n_remembered() const { return static_cast<int>(memory_.size()); }
 
@@ -159,6 +170,12 @@ class BodyScheme {
   struct Entry {
     int id;
     std::unique_ptr<LocalModel> model;
+    // The sample index (samples_) that began the model's current failing
+    // run: scored samples beyond a threshold, ended by change_samples
+    // scored samples in a row within them (within_run counts those); -1
+    // when there is none.
+    long long failing_since = -1;
+    int within_run = 0;
   };
   void sample_all();
   int sample_across_components();
@@ -174,8 +191,10 @@ class BodyScheme {
   bool structure_valid_ = false;
   std::deque<std::vector<int>> memory_;  // remembered trees (model ids), newest first
   int without_tree_ = 0;
-  // The samples since the last spanning tree (at most patience): the
-  // training data of newly sampled models.
+  long long samples_ = 0;  // samples observed
+  // The last `patience` samples: the training data of newly sampled models
+  // (sampled when without_tree_ >= patience, so all of them are samples
+  // without a valid structure).
   struct Sample {
     Vector a;
     std::vector<std::optional<Pose>> observed;

@@ -19,8 +19,11 @@
 //      test_window samples): every test error is out of sample;
 //   2. a sample whose error exceeds outlier_factor × the validity threshold
 //      is an outlier for this model (a flipped square-tag pose, a wrong
-//      detection): it is left out of the test error's mean and, once the
-//      model is established, out of its training window;
+//      detection): it is left out of the test error's mean and, when the
+//      model is established or its test window holds at least min_test
+//      samples, min_inlier_fraction of them inliers, out of its training
+//      window (one flipped pose in a rigid link's window of 30 would shift
+//      its mean by about 0.02 rad for 30 samples);
 //   3. the sample joins the training window (the last train_window samples)
 //      and the GPs are refitted, unless the model is established and invalid:
 //      an established model that stops predicting its data (a blocked joint,
@@ -41,7 +44,8 @@
 // errors, from the other body state, are then dropped from the window.
 //
 // Cost: add() refits two GPs of at most train_window points, O(W³) and
-// allocating; seed() with leave-one-out scoring refits W times, O(W⁴);
+// allocating; seed() with leave-one-out scoring refits W times per pass,
+// at most 3 passes, O(W⁴);
 // predict() is O(W |A|) and allocates its result.
 //
 // Threading: the const methods may run concurrently; add() needs exclusive
@@ -112,8 +116,10 @@ class LocalModel {
   // refit. With score_leave_one_out (and at least 2 of them), each of those
   // is first scored as add() scores a sample, predicted by the model fitted
   // to the others (leave-one-out: every test error out of sample), so the
-  // model can be valid at once; without, its test window fills from later
-  // samples. Same checks as add(); nothing changes if one fails.
+  // model can be valid at once; the scoring is repeated without the
+  // outliers it finds (at most 3 passes, until they stay the same), and
+  // the final fit leaves them out. Without, its test window fills from
+  // later samples. Same checks as add(); nothing changes if one fails.
   void seed(const std::vector<std::pair<Vector, Pose>>& samples, bool score_leave_one_out = false);
 
   bool trained() const { return !train_.empty(); }
@@ -124,6 +130,8 @@ class LocalModel {
   // test_window of them).
   long long n_scored() const { return n_scored_; }
   TestError test_error() const;
+  // A scored sample that is an inlier predicted within both thresholds.
+  bool within_thresholds(const SampleError& s) const;
   // The cost the structure search ranks valid models by: the inliers' mean
   // translational plus rotational error, each relative to its threshold
   // (so a valid model costs less than 2).
@@ -144,10 +152,12 @@ class LocalModel {
   Vector select(const VectorRef& a) const;
   void check_actions(const VectorRef& a) const;
   void push_training(const VectorRef& a, const Pose& z);
-  // Scores (a, z) into the test window (error, outlier gate); returns it.
-  SampleError record_score(const VectorRef& a, const Pose& z);
-  // A scored sample that is an inlier predicted within both thresholds.
-  bool within_thresholds(const SampleError& s) const;
+  // The error of the prediction of (a, z) and the outlier gate.
+  SampleError score(const VectorRef& a, const Pose& z) const;
+  // Puts a score into the test window.
+  void record(const SampleError& s);
+  // At least min_test test samples, min_inlier_fraction of them inliers.
+  bool mostly_inliers() const;
   // The last k test samples exist and are all within (or all not within) the thresholds.
   bool last_samples_all(int k, bool within) const;
   void refit();

@@ -66,6 +66,11 @@ class LearnerConfig(Config):
                                                 "evaluates on the last |D_test| samples; whether in or out of "
                                                 "sample it does not say); false: only on the samples that "
                                                 "follow")
+    patience_from_first_failure: bool = setting(
+        True, doc="patience counts from the first sample of the run of failing samples that made the structure "
+                  "invalid (the body was without a valid structure from then; our reading of the paper's "
+                  "'|D_test| steps without a valid spanning tree'); false: from the sample in which the "
+                  "structure turned invalid")
     trial_samples: int = setting(60, unit="samples", range="[1, 100000]",
                                  doc="samples a newly sampled model may learn without being valid before it is "
                                      "dropped")

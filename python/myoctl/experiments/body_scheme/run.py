@@ -168,6 +168,7 @@ def scheme_config(cfg: BodySchemeExperimentConfig, n_parts: int, n_actions: int,
     c.max_complexity = min(lc.max_complexity, n_actions)
     c.complexity_penalty, c.patience, c.start_empty = lc.complexity_penalty, lc.patience, start_empty
     c.score_seed_window = lc.score_seed_window
+    c.patience_from_first_failure = lc.patience_from_first_failure
     c.trial_samples = lc.trial_samples
     loc = c.local
     loc.sigma_translation = lc.threshold_scale * noise["sigma_translation_m"]

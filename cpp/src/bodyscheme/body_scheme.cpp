@@ -166,12 +166,13 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
   }
   if (structure_valid_ && config_.patience_from_first_failure) {
     // The structure turned invalid in this sample; the body changed at the
-    // first sample of the failing run of one of its models (bounded by the
-    // samples kept: sampling needs them).
+    // first sample of the failing run of one of its models that are invalid
+    // now (a valid one's run, if any, did not make the change; bounded by
+    // the samples kept: sampling needs them).
     long long first = t;
     for (int id : tree_) {
       for (const Entry& e : pool_) {
-        if (e.id == id && e.failing_since >= 0) first = std::min(first, e.failing_since);
+        if (e.id == id && e.failing_since >= 0 && !e.model->valid()) first = std::min(first, e.failing_since);
       }
     }
     without_tree_ = static_cast<int>(std::min<long long>(t - first, static_cast<long long>(recent_.size()) - 1));

@@ -70,7 +70,11 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
     while (static_cast<int>(test_.size()) > config_.change_samples) test_.pop_front();
   }
   const bool now_valid = valid();
-  if (now_valid) established_ = true;
+  // Established (frozen, not retrained, when it fails) only once valid on a
+  // full test window: a model valid on its first min_test samples may not
+  // have seen most of its actions' range yet, and its errors there are
+  // extrapolation, not a changed body.
+  if (now_valid && test_error().n >= config_.test_window) established_ = true;
   if (established_ && !now_valid) return scored;
   // An outlier (a flipped tag pose) is not learnt by a model that predicts
   // its data: an established one, or a young one whose test window is

@@ -274,6 +274,37 @@ TEST(LocalModel, AYoungModelThatPredictsItsDataDoesNotLearnAFlippedTag) {
   EXPECT_EQ(young.n_train(), 2);
 }
 
+TEST(LocalModel, IsEstablishedOnlyOnceValidOnAFullTestWindow) {
+  // Valid on its first min_test samples, a model of a revolute link has seen
+  // little of the joint's range: a sample it mispredicts there is learnt,
+  // not taken for a changed body (which would freeze it half-trained).
+  auto chain = noisy_chain();
+  Rng rng(5);
+  LocalModel m(1, 2, {1}, 2, noisy_config());
+  int t = 0;
+  for (; t < 40 && !m.valid(); ++t) feed(m, chain, rng, 1);
+  ASSERT_TRUE(m.valid());
+  ASSERT_LT(m.test_error().n, m.config().test_window);
+  EXPECT_FALSE(m.established());
+  const int trained = m.n_train();
+  chain.block(1, 0.5);  // beyond the thresholds for a while: it keeps learning
+  feed(m, chain, rng, m.config().change_samples);
+  EXPECT_FALSE(m.valid());
+  EXPECT_EQ(m.n_train(), trained + m.config().change_samples);
+  // Valid on a full window: established, and then frozen by a change.
+  chain.release(1);
+  LocalModel full(1, 2, {1}, 2, noisy_config());
+  feed(full, chain, rng, 60);
+  ASSERT_TRUE(full.established());
+  chain.block(1, 0.5);
+  feed(full, chain, rng, full.config().change_samples);
+  ASSERT_FALSE(full.valid());
+  const Vector probe = Vector::Constant(2, -0.4);
+  const Pose frozen = full.predict(probe);
+  feed(full, chain, rng, 10);
+  EXPECT_EQ(full.predict(probe).position, frozen.position);
+}
+
 TEST(LocalModel, ChecksItsArguments) {
   const LocalModelConfig c = noisy_config();
   EXPECT_THROW(LocalModel(1, 1, {}, 2, c), std::invalid_argument);

@@ -37,7 +37,9 @@
 // last change_samples samples all beyond a threshold: a body
 // change is noticed within change_samples samples, not after the window's
 // mean has caught up with it.
-// A model is established once it has been valid. A frozen model is recalled
+// A model is established once it has been valid on a full test window
+// (test_window samples; valid on fewer, it may not have seen most of its
+// actions' range, and it keeps learning). A frozen model is recalled
 // (valid again at once) when each of its last change_samples samples is
 // predicted within the thresholds (the same evidence, mirrored, that noticed
 // the change; min_test applies to a model never yet valid): its older test
@@ -124,6 +126,7 @@ class LocalModel {
 
   bool trained() const { return !train_.empty(); }
   bool valid() const;
+  // Has been valid on a full test window (then frozen when invalid).
   bool established() const { return established_; }
   int n_train() const { return static_cast<int>(train_.size()); }
   // Samples scored since the model was made (its test window holds the last

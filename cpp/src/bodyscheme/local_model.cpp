@@ -73,8 +73,11 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   // Established (frozen, not retrained, when it fails) only once valid on a
   // full test window: a model valid on its first min_test samples may not
   // have seen most of its actions' range yet, and its errors there are
-  // extrapolation, not a changed body.
-  if (now_valid && test_error().n >= config_.test_window) established_ = true;
+  // extrapolation, not a changed body. A model seeded with scores was
+  // tested on its whole seed window (the |D_test| samples it was sampled
+  // from, fewer where markers were unseen): that window is its full one.
+  const int full_window = seed_scores_ > 0 ? std::min(config_.test_window, seed_scores_) : config_.test_window;
+  if (now_valid && test_error().n >= full_window) established_ = true;
   if (established_ && !now_valid) return scored;
   // An outlier (a flipped tag pose) is not learnt by a model that predicts
   // its data: an established one, or a young one whose test window is
@@ -141,6 +144,7 @@ void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool 
       if (settled) break;
     }
     for (const SampleError& s : scores) record(s);
+    seed_scores_ = static_cast<int>(n);
     train_.clear();
   }
   for (std::size_t i = 0; i < n; ++i) {

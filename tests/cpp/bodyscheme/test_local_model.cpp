@@ -236,6 +236,15 @@ TEST(LocalModel, SeedLeavesAFlippedTagOutOfItsScoresAndItsFit) {
   const Vector probe = Vector::Constant(2, 0.3);
   EXPECT_EQ(m.predict(probe).rotation, plain.predict(probe).rotation);
   EXPECT_EQ(m.predict(probe).position, plain.predict(probe).position);
+  // Valid on its scored seed window (10 samples seen of the 15, say), its
+  // full window: established at the next sample, with 11 test samples.
+  LocalModel ten(1, 2, {}, 2, noisy_config());
+  ten.seed(std::vector<std::pair<Vector, Pose>>(clean.begin(), clean.begin() + 10), true);
+  ASSERT_TRUE(ten.valid());
+  EXPECT_FALSE(ten.established());
+  ten.add(clean[10].first, clean[10].second);
+  ASSERT_LT(ten.test_error().n, ten.config().test_window);
+  EXPECT_TRUE(ten.established());
   // Trained on the flip as well (no scoring), the rigid link's mean is
   // rotated toward the flip (about 0.02 rad once re-normalised): against the
   // exact transform its error is that bias, the clean fit's only the noise.

@@ -38,8 +38,9 @@
 // change is noticed within change_samples samples, not after the window's
 // mean has caught up with it.
 // A model is established once it has been valid on a full test window
-// (test_window samples; valid on fewer, it may not have seen most of its
-// actions' range, and it keeps learning). A frozen model is recalled
+// (test_window samples, or all of a scored seed window: valid on fewer, it
+// may not have seen most of its actions' range, and it keeps learning). A
+// frozen model is recalled
 // (valid again at once) when each of its last change_samples samples is
 // predicted within the thresholds (the same evidence, mirrored, that noticed
 // the change; min_test applies to a model never yet valid): its older test
@@ -172,6 +173,7 @@ class LocalModel {
   std::deque<Sample> train_;
   std::deque<SampleError> test_;
   bool established_ = false;
+  int seed_scores_ = 0;  // samples scored leave-one-out by seed()
   long long n_scored_ = 0;
   Eigen::Matrix<double, 12, 1> mean_ = Eigen::Matrix<double, 12, 1>::Zero();  // window mean
   std::optional<gp::GaussianProcess> rotation_gp_, translation_gp_;           // |A| >= 1 only

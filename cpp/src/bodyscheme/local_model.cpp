@@ -125,14 +125,12 @@ void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool 
     std::vector<SampleError> scores(n);
     for (int pass = 0; pass < kMaxPasses; ++pass) {
       for (std::size_t k = 0; k < n; ++k) {
+        // Every other sample an outlier: score against them all.
+        bool other_kept = false;
+        for (std::size_t i = 0; i < n; ++i) other_kept = other_kept || (i != k && keep[i]);
         train_.clear();
         for (std::size_t i = 0; i < n; ++i) {
-          if (i != k && keep[i]) push_training(samples[first + i].first, samples[first + i].second);
-        }
-        if (train_.empty()) {  // every other sample an outlier: score against them all
-          for (std::size_t i = 0; i < n; ++i) {
-            if (i != k) push_training(samples[first + i].first, samples[first + i].second);
-          }
+          if (i != k && (keep[i] || !other_kept)) push_training(samples[first + i].first, samples[first + i].second);
         }
         refit();
         scores[k] = score(samples[first + k].first, samples[first + k].second);

@@ -228,7 +228,11 @@ Threading: not thread-safe; calls on one object are serialised by its lock.
       .def_property_readonly("n_scored", locked(&LocalModel::n_scored), "samples scored since the model was made")
       .def_property_readonly("test_error", locked(&LocalModel::test_error))
       .def_property_readonly("cost", locked(&LocalModel::cost))
-      .def_property_readonly("config", locked(&LocalModel::config), "a copy");
+      .def_property_readonly("config", locked(&LocalModel::config), "a copy")
+      .def("save", locked(&LocalModel::save), py::arg("path"),
+           "Write the model to a checksummed archive (settings, windows, counters).")
+      .def_static("load", &LocalModel::load, py::arg("path"),
+                  "A model from an archive written by save(); ValueError if it is damaged.");
 }
 
 void bind_body_scheme(py::module_& m) {
@@ -288,7 +292,14 @@ lowest predicted error: {'actions', 'predicted_error' (m), 'iterations'}.)doc")
       .def_property_readonly("structure_valid", locked(&BodyScheme::structure_valid))
       .def_property_readonly("samples_without_tree", locked(&BodyScheme::samples_without_tree))
       .def_property_readonly("n_remembered", locked(&BodyScheme::n_remembered))
-      .def_property_readonly("config", locked(&BodyScheme::config), "a copy");
+      .def_property_readonly("config", locked(&BodyScheme::config), "a copy")
+      .def("save", locked(&BodyScheme::save), py::arg("path"), R"doc(
+Write the whole body scheme (settings, every local model, the structure, the
+remembered structures and the recent samples) to a checksummed archive.)doc")
+      .def_static("load", &BodyScheme::load, py::arg("path"), R"doc(
+A body scheme from an archive written by save(): it goes on learning exactly
+as the saved one would have. ValueError if the file is damaged or
+inconsistent, OSError if it cannot be read.)doc");
 }
 
 }  // namespace

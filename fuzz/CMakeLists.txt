@@ -1,11 +1,11 @@
 # libFuzzer targets (issue 13), built by -DMYOCTL_BUILD_FUZZERS=ON with clang
 # (`make fuzz` configures build-fuzz/ and runs them); never installed.
 #
-# Only the areas that save and load archives (core, gp, reservoir, ds) are
-# compiled here, instrumented with AddressSanitizer, UndefinedBehaviorSanitizer
-# and libFuzzer's coverage, into a static library of their own: the fuzz build
-# does not compile the sim, vision and control areas, so it stays a few
-# minutes on two cores.
+# Only the areas that save and load archives (core, gp, reservoir, ds,
+# bodyscheme) are compiled here, instrumented with AddressSanitizer,
+# UndefinedBehaviorSanitizer and libFuzzer's coverage, into a static library
+# of their own: the fuzz build does not compile the sim, vision (but for its
+# Pose) and control areas, so it stays a few minutes on two cores.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "MYOCTL_BUILD_FUZZERS needs clang and libFuzzer (Debian: clang, libclang-rt-14-dev): "
                       "configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
@@ -15,8 +15,10 @@ include(${PROJECT_SOURCE_DIR}/cpp/src/core/sources.cmake)
 include(${PROJECT_SOURCE_DIR}/cpp/src/gp/sources.cmake)
 include(${PROJECT_SOURCE_DIR}/cpp/src/reservoir/sources.cmake)
 include(${PROJECT_SOURCE_DIR}/cpp/src/ds/sources.cmake)
+include(${PROJECT_SOURCE_DIR}/cpp/src/bodyscheme/sources.cmake)
+# The body scheme needs only the vision area's Pose.
 set(MYOCTL_FUZZ_LIBRARY_SOURCES ${MYOCTL_CORE_SOURCES} ${MYOCTL_GP_SOURCES} ${MYOCTL_RESERVOIR_SOURCES}
-  ${MYOCTL_DS_SOURCES})
+  ${MYOCTL_DS_SOURCES} ${MYOCTL_BODYSCHEME_SOURCES} src/vision/pose.cpp)
 list(TRANSFORM MYOCTL_FUZZ_LIBRARY_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/cpp/)
 
 # -fno-sanitize-recover: an undefined-behaviour report stops the run like a

@@ -143,3 +143,38 @@ def test_local_model_error_of_a_trained_model_is_its_prediction_against_z():
     exact = planar_chain.chain_poses(q)
     z = bs.relative_transform(exact[m.from_part], exact[m.to_part])
     assert m.error(q, z) == pytest.approx(bs.transform_error(m.predict(q), z), rel=0, abs=0)
+
+
+def test_save_and_load_continue_the_same_learning(tmp_path):
+    """A body scheme saved mid-run and loaded goes on as the original (the C++
+    tests check it bit for bit through a block); a damaged file is a ValueError."""
+    scheme = bs.BodyScheme(config())
+    rng = np.random.default_rng(4)
+    babble(scheme, rng, 45, missing=0.1)
+    path = tmp_path / "scheme.bin"
+    scheme.save(str(path))
+    loaded = bs.BodyScheme.load(str(path))
+    assert loaded.model_ids() == scheme.model_ids()
+    for _ in range(15):
+        q = rng.uniform(-1.2, 1.2, 2)
+        obs = planar_chain.observe(q, rng, missing=0.1)
+        a, b = scheme.observe(q, obs), loaded.observe(q, obs)
+        assert (a.tree_found, a.outliers, a.models_updated) == (b.tree_found, b.outliers, b.models_updated)
+    q = np.array([0.3, -0.6])
+    np.testing.assert_array_equal(loaded.predict(q)[2].position, scheme.predict(q)[2].position)
+
+    model = scheme.model(scheme.structure()[0].model)
+    model_path = tmp_path / "model.bin"
+    model.save(str(model_path))
+    again = bs.LocalModel.load(str(model_path))
+    assert (again.from_part, again.to_part, again.actions, again.n_scored) == (
+        model.from_part, model.to_part, model.actions, model.n_scored)
+    np.testing.assert_array_equal(again.predict(q).position, model.predict(q).position)
+
+    data = bytearray(path.read_bytes())
+    data[len(data) // 3] ^= 0x10
+    path.write_bytes(bytes(data))
+    with pytest.raises(ValueError, match="checksum mismatch"):
+        bs.BodyScheme.load(str(path))
+    with pytest.raises(ValueError, match="LocalModel"):
+        bs.BodyScheme.load(str(model_path))

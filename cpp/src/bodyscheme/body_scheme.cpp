@@ -1,6 +1,8 @@
 #include "myoctl/bodyscheme/body_scheme.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -12,6 +14,16 @@
 
 namespace myoctl::bodyscheme {
 namespace {
+
+constexpr const char* kArchiveType = "BodyScheme";
+constexpr std::uint32_t kArchiveVersion = 1;
+constexpr std::int64_t kMaxInt = std::numeric_limits<int>::max();
+
+Vector integers(const std::vector<int>& v) {
+  Vector out(static_cast<Index>(v.size()));
+  for (std::size_t k = 0; k < v.size(); ++k) out(static_cast<Index>(k)) = v[k];
+  return out;
+}
 
 // The subsets of {0..n-1} of size <= k, smallest first, each sorted; at
 // most `limit` of them (C(n, k) explodes long before the pool would take them).
@@ -133,7 +145,8 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
     // thresholds as would recall a frozen model: a blocked joint near its
     // commanded angle gives a within sample by chance now and then.
     if (e.model->within_thresholds(*scored)) {
-      if (++e.within_run >= config_.local.change_samples) e.failing_since = -1;
+      e.within_run = std::min(e.within_run + 1, config_.local.change_samples);  // bounded: it never wraps
+      if (e.within_run >= config_.local.change_samples) e.failing_since = -1;
     } else {
       e.within_run = 0;
       if (e.failing_since < 0) e.failing_since = t;
@@ -232,18 +245,22 @@ int BodyScheme::sample_across_components() {
   return sampled;
 }
 
-void BodyScheme::set_structure(const std::vector<int>& ids) {
+std::optional<std::string> BodyScheme::tree_problem(const std::vector<int>& ids) const {
   std::vector<TreeEdge> edges;
   for (std::size_t k = 0; k < ids.size(); ++k) {
     const LocalModel* m = find(ids[k]);
-    if (m == nullptr) throw_argument_error("ids[" + std::to_string(k) + "]", "no local model " + std::to_string(ids[k]));
+    if (m == nullptr) return "ids[" + std::to_string(k) + "]: no local model " + std::to_string(ids[k]);
     edges.push_back({m->from(), m->to(), 0, 0.0});
   }
   const auto tree = minimum_spanning_tree(config_.n_parts, edges, 0.0);
   if (!tree || tree->size() != ids.size()) {
-    throw_argument_error("ids", "the models do not form a spanning tree of the " + std::to_string(config_.n_parts) +
-                                    " parts");
+    return "ids: the models do not form a spanning tree of the " + std::to_string(config_.n_parts) + " parts";
   }
+  return std::nullopt;
+}
+
+void BodyScheme::set_structure(const std::vector<int>& ids) {
+  if (const auto problem = tree_problem(ids)) throw std::invalid_argument(*problem);
   std::vector<int> sorted = ids;
   std::sort(sorted.begin(), sorted.end());
   tree_ = sorted;
@@ -360,6 +377,153 @@ BodyScheme::ReachResult BodyScheme::reach_from(int part, const Eigen::Vector3d& 
   }
   best.iterations = iterations;
   return best;
+}
+
+void BodyScheme::save(const std::string& path) const {
+  ArchiveWriter w(kArchiveType, kArchiveVersion);
+  const BodySchemeConfig& c = config_;
+  w.put("n_parts", static_cast<std::int64_t>(c.n_parts));
+  w.put("n_actions", static_cast<std::int64_t>(c.n_actions));
+  w.put("root", static_cast<std::int64_t>(c.root));
+  w.put("max_complexity", static_cast<std::int64_t>(c.max_complexity));
+  w.put("complexity_penalty", c.complexity_penalty);
+  w.put("patience", static_cast<std::int64_t>(c.patience));
+  w.put("trial_samples", static_cast<std::int64_t>(c.trial_samples));
+  w.put("memory", static_cast<std::int64_t>(c.memory));
+  w.put("score_seed_window", static_cast<std::int64_t>(c.score_seed_window));
+  w.put("patience_from_first_failure", static_cast<std::int64_t>(c.patience_from_first_failure));
+  w.put("max_models", static_cast<std::int64_t>(c.max_models));
+  w.put("start_empty", static_cast<std::int64_t>(c.start_empty));
+  c.local.save_to(w, "local.");
+
+  w.put("n_models", static_cast<std::int64_t>(pool_.size()));
+  for (std::size_t k = 0; k < pool_.size(); ++k) {
+    const std::string prefix = "model." + std::to_string(k) + ".";
+    const Entry& e = pool_[k];
+    w.put(prefix + "id", static_cast<std::int64_t>(e.id));
+    w.put(prefix + "failing_since", static_cast<std::int64_t>(e.failing_since));
+    w.put(prefix + "within_run", static_cast<std::int64_t>(e.within_run));
+    e.model->save_to(w, prefix);
+  }
+  w.put("next_id", static_cast<std::int64_t>(next_id_));
+  w.put("tree", integers(tree_));
+  w.put("structure_valid", static_cast<std::int64_t>(structure_valid_));
+  w.put("n_memory", static_cast<std::int64_t>(memory_.size()));
+  for (std::size_t k = 0; k < memory_.size(); ++k) w.put("memory." + std::to_string(k), integers(memory_[k]));
+  w.put("without_tree", static_cast<std::int64_t>(without_tree_));
+  w.put("samples", static_cast<std::int64_t>(samples_));
+
+  // The recent samples: one row of actions per sample, one row of pose
+  // components per sample and part (zeros where the part was not seen).
+  const Index n = static_cast<Index>(recent_.size()), parts = c.n_parts;
+  Matrix actions(n, c.n_actions), poses(n * parts, 12);
+  Vector seen(n * parts);
+  for (Index i = 0; i < n; ++i) {
+    const Sample& r = recent_[static_cast<std::size_t>(i)];
+    actions.row(i) = r.a.transpose();
+    for (Index p = 0; p < parts; ++p) {
+      const auto& y = r.observed[static_cast<std::size_t>(p)];
+      seen(i * parts + p) = y ? 1.0 : 0.0;
+      poses.row(i * parts + p).setZero();
+      if (y) poses.row(i * parts + p) = to_components(*y).transpose();
+    }
+  }
+  w.put("recent_actions", actions);
+  w.put("recent_seen", seen);
+  w.put("recent_poses", poses);
+  w.save(path);
+}
+
+std::unique_ptr<BodyScheme> BodyScheme::load(const std::string& path) {
+  const ArchiveReader r(path, kArchiveType, kArchiveVersion);
+  BodySchemeConfig c;
+  c.n_parts = static_cast<int>(r.get_int("n_parts", 2, BodySchemeConfig::kMaxParts));
+  c.n_actions = static_cast<int>(r.get_int("n_actions", 1, BodySchemeConfig::kMaxActions));
+  c.root = static_cast<int>(r.get_int("root", 0, c.n_parts - 1));
+  c.max_complexity = static_cast<int>(r.get_int("max_complexity", 0, c.n_actions));
+  c.complexity_penalty = r.get_double("complexity_penalty", 0.0, kMaxFinite);
+  c.patience = static_cast<int>(r.get_int("patience", 1, kMaxInt));
+  c.trial_samples = static_cast<int>(r.get_int("trial_samples", 1, kMaxInt));
+  c.memory = static_cast<int>(r.get_int("memory", 1, kMaxInt));
+  c.score_seed_window = r.get_bool("score_seed_window");
+  c.patience_from_first_failure = r.get_bool("patience_from_first_failure");
+  c.max_models = static_cast<int>(r.get_int("max_models", 1, kMaxInt));
+  c.start_empty = r.get_bool("start_empty");
+  c.local = LocalModelConfig::load_from(r, "local.");
+
+  const Index n_models = r.get_int("n_models", 0, c.max_models);
+  const Index n_recent = r.get_matrix("recent_actions", -1, c.n_actions).rows();
+  if (n_recent > c.patience) r.fail("entry 'recent_actions': more samples than patience");
+  // What the models and the recent samples hold; the entries bound the
+  // file, the settings the windows.
+  const double window = static_cast<double>(c.local.train_window);
+  r.check_allocation("BodyScheme", static_cast<double>(n_models) * (window * (c.max_complexity + 12.0) + 2.0 * window * window) +
+                                       static_cast<double>(n_recent) * c.n_parts * 13.0);
+  // Constructed empty (nothing sampled), then filled from the archive.
+  auto scheme = r.construct("BodyScheme", [&] {
+    BodySchemeConfig empty = c;
+    empty.start_empty = true;
+    return std::make_unique<BodyScheme>(empty);
+  });
+  scheme->config_.start_empty = c.start_empty;
+
+  scheme->samples_ = r.get_int("samples", 0, kMaxArchivedCount);
+  scheme->next_id_ = static_cast<int>(r.get_int("next_id", 0, kMaxInt));
+  for (Index k = 0; k < n_models; ++k) {
+    const std::string prefix = "model." + std::to_string(k) + ".";
+    Entry e;
+    // Ids are handed out in increasing order and never reused.
+    const int lowest = scheme->pool_.empty() ? 0 : scheme->pool_.back().id + 1;
+    e.id = static_cast<int>(r.get_int(prefix + "id", lowest, static_cast<std::int64_t>(scheme->next_id_) - 1));
+    e.failing_since = r.get_int(prefix + "failing_since", -1, scheme->samples_ - 1);
+    e.within_run = static_cast<int>(r.get_int(prefix + "within_run", 0, c.local.change_samples));
+    e.model = LocalModel::load_from(r, prefix, c.local);
+    if (e.model->n_actions() != c.n_actions) r.fail("entry '" + prefix + "n_actions': not the scheme's n_actions");
+    if (e.model->complexity() > c.max_complexity && !c.start_empty) {
+      // add_model accepts any complexity for an engineered pool; a sampled pool never exceeds max_complexity.
+      r.fail("entry '" + prefix + "actions': more than max_complexity");
+    }
+    if (e.model->from() >= c.n_parts || e.model->to() >= c.n_parts) {
+      r.fail("entry '" + prefix + "from' / 'to': a part out of range [0, n_parts)");
+    }
+    scheme->pool_.push_back(std::move(e));
+  }
+
+  const auto read_tree = [&](const std::string& key) {
+    const Index size = r.get_vector(key, -1).size();
+    const std::vector<std::int64_t> stored = r.get_integers(key, size, 0, kMaxInt);
+    std::vector<int> ids(stored.begin(), stored.end());
+    if (!std::is_sorted(ids.begin(), ids.end())) r.fail("entry '" + key + "': ids not sorted");
+    if (const auto problem = scheme->tree_problem(ids)) r.fail("entry '" + key + "': " + *problem);
+    return ids;
+  };
+  if (r.get_vector("tree", -1).size() > 0) scheme->tree_ = read_tree("tree");
+  scheme->structure_valid_ = r.get_bool("structure_valid");
+  if (scheme->structure_valid_ && scheme->tree_.empty()) r.fail("entry 'structure_valid': set without a structure");
+  const Index n_memory = r.get_int("n_memory", 0, c.memory);
+  for (Index k = 0; k < n_memory; ++k) scheme->memory_.push_back(read_tree("memory." + std::to_string(k)));
+  scheme->without_tree_ = static_cast<int>(r.get_int("without_tree", 0, c.patience - 1));
+
+  const Index parts = c.n_parts;
+  const Matrix actions = r.get_matrix("recent_actions", n_recent, c.n_actions);
+  const std::vector<std::int64_t> seen = r.get_integers("recent_seen", n_recent * parts, 0, 1);
+  const Matrix poses = r.get_matrix("recent_poses", n_recent * parts, 12);
+  for (Index i = 0; i < n_recent; ++i) {
+    Sample s{actions.row(i).transpose(), std::vector<std::optional<Pose>>(static_cast<std::size_t>(parts))};
+    for (Index p = 0; p < parts; ++p) {
+      const Index row = i * parts + p;
+      if (seen[static_cast<std::size_t>(row)] == 0) continue;
+      const Pose y = from_exact_components(poses.row(row).transpose());
+      try {
+        check_pose("pose", y);
+      } catch (const std::invalid_argument& e) {
+        r.fail("entry 'recent_poses': row " + std::to_string(row) + " is not a pose (" + e.what() + ")");
+      }
+      s.observed[static_cast<std::size_t>(p)] = y;
+    }
+    scheme->recent_.push_back(std::move(s));
+  }
+  return scheme;
 }
 
 }  // namespace myoctl::bodyscheme

@@ -1,6 +1,9 @@
 #include "myoctl/bodyscheme/local_model.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +26,46 @@ void LocalModelConfig::validate() const {
   if (!(min_inlier_fraction > 0.0 && min_inlier_fraction <= 1.0)) {
     throw_argument_error("min_inlier_fraction", "must be in (0, 1], got " + std::to_string(min_inlier_fraction));
   }
+}
+
+namespace {
+
+constexpr const char* kArchiveType = "LocalModel";
+constexpr std::uint32_t kArchiveVersion = 1;
+constexpr std::int64_t kMaxInt = std::numeric_limits<int>::max();
+// A rotational error is an angle in [0, π] (rounding allowed for).
+constexpr double kMaxAngle = 3.14159265358979323846 + 1e-9;
+
+}  // namespace
+
+void LocalModelConfig::save_to(ArchiveWriter& w, const std::string& prefix) const {
+  w.put(prefix + "sigma_translation", sigma_translation);
+  w.put(prefix + "sigma_rotation", sigma_rotation);
+  w.put(prefix + "lengthscale", lengthscale);
+  w.put(prefix + "train_window", static_cast<std::int64_t>(train_window));
+  w.put(prefix + "test_window", static_cast<std::int64_t>(test_window));
+  w.put(prefix + "min_test", static_cast<std::int64_t>(min_test));
+  w.put(prefix + "outlier_factor", outlier_factor);
+  w.put(prefix + "min_inlier_fraction", min_inlier_fraction);
+  w.put(prefix + "change_samples", static_cast<std::int64_t>(change_samples));
+}
+
+LocalModelConfig LocalModelConfig::load_from(const ArchiveReader& r, const std::string& prefix) {
+  LocalModelConfig c;
+  c.sigma_translation = r.get_double(prefix + "sigma_translation", kMinPositive, kMaxFinite);
+  c.sigma_rotation = r.get_double(prefix + "sigma_rotation", kMinPositive, kMaxFinite);
+  c.lengthscale = r.get_double(prefix + "lengthscale", kMinPositive, kMaxFinite);
+  c.train_window = static_cast<int>(r.get_int(prefix + "train_window", 1, kMaxInt));
+  c.test_window = static_cast<int>(r.get_int(prefix + "test_window", 1, kMaxInt));
+  c.min_test = static_cast<int>(r.get_int(prefix + "min_test", 1, c.test_window));
+  c.outlier_factor = r.get_double(prefix + "outlier_factor", 1.0, kMaxFinite);
+  c.min_inlier_fraction = r.get_double(prefix + "min_inlier_fraction", kMinPositive, 1.0);
+  c.change_samples = static_cast<int>(r.get_int(prefix + "change_samples", 1, kMaxInt));
+  r.construct("LocalModelConfig '" + prefix + "'", [&] {
+    c.validate();
+    return 0;
+  });
+  return c;
 }
 
 LocalModel::LocalModel(int from, int to, std::vector<int> actions, int n_actions, const LocalModelConfig& config)
@@ -158,14 +201,14 @@ void LocalModel::push_training(const VectorRef& a, const Pose& z) {
 
 void LocalModel::refit() {
   const Index n = static_cast<Index>(train_.size());
-  Matrix X(n, complexity());
   Matrix Z(n, 12);
-  for (Index i = 0; i < n; ++i) {
-    X.row(i) = train_[i].a.transpose();
-    Z.row(i) = train_[i].z.transpose();
-  }
+  for (Index i = 0; i < n; ++i) Z.row(i) = train_[i].z.transpose();
   mean_ = Z.colwise().mean().transpose();
+  // A rigid link is its mean (and a row of a 0-column matrix would be a
+  // block at a null pointer).
   if (complexity() == 0) return;
+  Matrix X(n, complexity());
+  for (Index i = 0; i < n; ++i) X.row(i) = train_[i].a.transpose();
   const Matrix R = Z.leftCols(9).rowwise() - mean_.head<9>().transpose();
   const Matrix T = Z.rightCols(3).rowwise() - mean_.tail<3>().transpose();
   const double rot_noise = config_.sigma_rotation * config_.sigma_rotation / 3.0;
@@ -237,6 +280,107 @@ bool LocalModel::valid() const {
   return t.n >= needed && !last_samples_all(config_.change_samples, false) &&
          t.inlier_fraction() >= config_.min_inlier_fraction && t.translation < config_.threshold_translation() &&
          t.rotation < config_.threshold_rotation();
+}
+
+void LocalModel::save(const std::string& path) const {
+  ArchiveWriter w(kArchiveType, kArchiveVersion);
+  config_.save_to(w, "config.");
+  save_to(w, "");
+  w.save(path);
+}
+
+std::unique_ptr<LocalModel> LocalModel::load(const std::string& path) {
+  const ArchiveReader r(path, kArchiveType, kArchiveVersion);
+  return load_from(r, "", LocalModelConfig::load_from(r, "config."));
+}
+
+void LocalModel::save_to(ArchiveWriter& w, const std::string& prefix) const {
+  w.put(prefix + "from", static_cast<std::int64_t>(from_));
+  w.put(prefix + "to", static_cast<std::int64_t>(to_));
+  w.put(prefix + "n_actions", static_cast<std::int64_t>(n_actions_));
+  Vector actions(complexity());
+  for (int k = 0; k < complexity(); ++k) actions(k) = actions_[static_cast<std::size_t>(k)];
+  w.put(prefix + "actions", actions);
+  const Index n = n_train();
+  Matrix train_a(n, complexity()), train_z(n, 12);
+  for (Index i = 0; i < n; ++i) {
+    if (complexity() > 0) train_a.row(i) = train_[static_cast<std::size_t>(i)].a.transpose();
+    train_z.row(i) = train_[static_cast<std::size_t>(i)].z.transpose();
+  }
+  w.put(prefix + "train_a", train_a);
+  w.put(prefix + "train_z", train_z);
+  const Index m = static_cast<Index>(test_.size());
+  Vector translation(m), rotation(m), outlier(m);
+  for (Index i = 0; i < m; ++i) {
+    const SampleError& s = test_[static_cast<std::size_t>(i)];
+    translation(i) = s.error.translation;
+    rotation(i) = s.error.rotation;
+    outlier(i) = s.outlier ? 1.0 : 0.0;
+  }
+  w.put(prefix + "test_translation", translation);
+  w.put(prefix + "test_rotation", rotation);
+  w.put(prefix + "test_outlier", outlier);
+  w.put(prefix + "established", static_cast<std::int64_t>(established_ ? 1 : 0));
+  w.put(prefix + "seed_scores", static_cast<std::int64_t>(seed_scores_));
+  w.put(prefix + "n_scored", static_cast<std::int64_t>(n_scored_));
+}
+
+std::unique_ptr<LocalModel> LocalModel::load_from(const ArchiveReader& r, const std::string& prefix,
+                                                  const LocalModelConfig& config) {
+  const auto key = [&](const char* name) { return prefix + name; };
+  const std::string what = "LocalModel '" + prefix + "'";
+  const int from = static_cast<int>(r.get_int(key("from"), 0, kMaxInt));
+  const int to = static_cast<int>(r.get_int(key("to"), 0, kMaxInt));
+  const int n_actions = static_cast<int>(r.get_int(key("n_actions"), 0, kMaxInt));
+  const Index complexity = r.get_vector(key("actions"), -1).size();
+  if (complexity > n_actions) r.fail("entry '" + key("actions") + "': more actions than n_actions");
+  const std::vector<std::int64_t> stored = r.get_integers(key("actions"), complexity, 0, n_actions - 1);
+  std::vector<int> actions(stored.begin(), stored.end());
+  if (!std::is_sorted(actions.begin(), actions.end()) ||
+      std::adjacent_find(actions.begin(), actions.end()) != actions.end()) {
+    r.fail("entry '" + key("actions") + "': not sorted and distinct");
+  }
+  const double window = static_cast<double>(config.train_window);
+  r.check_allocation(what, window * (static_cast<double>(complexity) + 12.0) + 2.0 * window * window);
+  auto model = r.construct(what, [&] { return std::make_unique<LocalModel>(from, to, actions, n_actions, config); });
+
+  const Index n = r.get_matrix(key("train_z"), -1, 12).rows();
+  if (n > config.train_window) r.fail("entry '" + key("train_z") + "': more rows than train_window");
+  const Matrix train_a = r.get_matrix(key("train_a"), n, complexity);
+  const Matrix train_z = r.get_matrix(key("train_z"), n, 12);
+  for (Index i = 0; i < n; ++i) {
+    const Eigen::Matrix<double, 12, 1> z = train_z.row(i).transpose();
+    try {
+      check_pose("z", from_exact_components(z));
+    } catch (const std::invalid_argument& e) {
+      r.fail("entry '" + key("train_z") + "': row " + std::to_string(i) + " is not a pose (" + e.what() + ")");
+    }
+    model->train_.push_back({complexity > 0 ? Vector(train_a.row(i).transpose()) : Vector(0), z});
+  }
+  const Index m = r.get_vector(key("test_translation"), -1).size();
+  if (m > config.test_window) r.fail("entry '" + key("test_translation") + "': more samples than test_window");
+  const Vector translation = r.get_vector(key("test_translation"), m);
+  const Vector rotation = r.get_vector(key("test_rotation"), m);
+  const std::vector<std::int64_t> outlier = r.get_integers(key("test_outlier"), m, 0, 1);
+  for (Index i = 0; i < m; ++i) {
+    if (!(translation(i) >= 0.0) || !(rotation(i) >= 0.0 && rotation(i) <= kMaxAngle)) {
+      r.fail("entry '" + key("test_translation") + "' / '" + key("test_rotation") + "': sample " + std::to_string(i) +
+             " is not an error (translation >= 0, rotation in [0, pi])");
+    }
+    model->test_.push_back({{translation(i), rotation(i)}, outlier[static_cast<std::size_t>(i)] != 0});
+  }
+  model->established_ = r.get_bool(key("established"));
+  model->seed_scores_ = static_cast<int>(r.get_int(key("seed_scores"), 0, config.train_window));
+  model->n_scored_ = r.get_int(key("n_scored"), m, kMaxArchivedCount);
+  if (model->trained()) {
+    // The GPs and the window mean are a function of the training window.
+    try {
+      model->refit();
+    } catch (const std::exception& e) {
+      r.fail(what + ": its training window cannot be fitted (" + e.what() + ")");
+    }
+  }
+  return model;
 }
 
 double LocalModel::cost() const {

@@ -25,14 +25,18 @@ Eigen::Matrix<double, 12, 1> to_components(const Pose& z) {
   return c;
 }
 
-Pose from_components(const Eigen::Ref<const Eigen::Matrix<double, 12, 1>>& c) {
-  Eigen::Matrix3d m;
-  for (int r = 0; r < 3; ++r) {
-    for (int k = 0; k < 3; ++k) m(r, k) = c(3 * r + k);
-  }
+Pose from_exact_components(const Eigen::Ref<const Eigen::Matrix<double, 12, 1>>& c) {
   Pose z;
-  z.rotation = nearest_rotation(m);
+  for (int r = 0; r < 3; ++r) {
+    for (int k = 0; k < 3; ++k) z.rotation(r, k) = c(3 * r + k);
+  }
   z.position = c.tail<3>();
+  return z;
+}
+
+Pose from_components(const Eigen::Ref<const Eigen::Matrix<double, 12, 1>>& c) {
+  Pose z = from_exact_components(c);
+  z.rotation = nearest_rotation(z.rotation);
   return z;
 }
 

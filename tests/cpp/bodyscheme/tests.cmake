@@ -2,6 +2,7 @@
 list(APPEND MYOCTL_CPP_TESTS
   cpp/bodyscheme/planar_chain.cpp
   cpp/bodyscheme/test_body_scheme.cpp
+  cpp/bodyscheme/test_body_scheme_archive.cpp
   cpp/bodyscheme/test_local_model.cpp
   cpp/bodyscheme/test_rigid_transform.cpp
   cpp/bodyscheme/test_spanning_tree.cpp

@@ -6,7 +6,11 @@
 #include <stdexcept>
 #include <utility>
 
+#include <Eigen/Geometry>
+
 #include "file_bytes.h"
+#include "myoctl/bodyscheme/body_scheme.h"
+#include "myoctl/bodyscheme/local_model.h"
 #include "myoctl/core/online_regressor.h"
 #include "myoctl/ds/gaussian_mixture.h"
 #include "myoctl/ds/gaussian_mixture_regression.h"
@@ -114,6 +118,29 @@ ArchivedClass pcesn(const std::string& variant, Index n_components) {
             m.save(path);
           },
           [](const std::string& path) { use(*reservoir::PCESN::load(path)); }};
+}
+
+// A one-joint arm seen by a camera: the base marker at the origin, the link's
+// marker 0.3 m out along the link, its frame turned by the joint angle a
+// (plus a small deterministic wobble, as noise). A blocked joint stays at 0.4.
+std::vector<std::optional<bodyscheme::Pose>> arm_markers(double a, bool blocked, int i) {
+  const double q = blocked ? 0.4 : a;
+  bodyscheme::Pose link;
+  link.rotation = Eigen::AngleAxisd(q + 0.002 * std::sin(3.0 * i), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  link.position = Eigen::Vector3d(0.3 * std::cos(q), 0.3 * std::sin(q), 0.001 * std::cos(5.0 * i));
+  return {bodyscheme::Pose{}, link};
+}
+double arm_action(int i) { return 1.1 * std::sin(1.7 * i); }
+
+bodyscheme::LocalModelConfig small_local_config() {
+  bodyscheme::LocalModelConfig c;
+  c.sigma_translation = 0.005;
+  c.sigma_rotation = 0.03;
+  c.train_window = 4;
+  c.test_window = 3;
+  c.min_test = 2;
+  c.change_samples = 2;
+  return c;
 }
 
 std::vector<ArchivedClass> make_list() {
@@ -250,6 +277,45 @@ std::vector<ArchivedClass> make_list() {
                     Matrix cov(gmr.n_outputs(), gmr.n_outputs()), jac(gmr.n_outputs(), 1);
                     gmr.predict(Vector::Constant(1, 0.25), ws, mean, cov);
                     gmr.predict_with_jacobian(Vector::Constant(1, 0.25), ws, mean, jac);
+                  }});
+  list.push_back({"LocalModel",
+                  [](const std::string& path) {
+                    bodyscheme::LocalModel m(0, 1, {0}, 1, small_local_config());
+                    for (int i = 0; i < 6; ++i) {
+                      const auto y = arm_markers(arm_action(i), false, i);
+                      m.add(Vector::Constant(1, arm_action(i)), bodyscheme::relative_transform(*y[0], *y[1]));
+                    }
+                    m.save(path);
+                  },
+                  [](const std::string& path) {
+                    const auto m = bodyscheme::LocalModel::load(path);
+                    const Vector a = Vector::Constant(m->n_actions(), 0.25);
+                    if (m->trained()) (void)m->predict(a);
+                    m->add(a, *arm_markers(0.25, false, 0)[1]);
+                  }});
+  list.push_back({"BodyScheme",
+                  [](const std::string& path) {
+                    // Both models of the one link (rigid and on the joint),
+                    // a structure, then a blocked joint: frozen models, a
+                    // failing run and recent samples in the archive.
+                    bodyscheme::BodySchemeConfig c;
+                    c.local = small_local_config();
+                    c.patience = 3;
+                    c.memory = 2;
+                    bodyscheme::BodyScheme scheme(c);
+                    for (int i = 0; i < 9; ++i) scheme.observe(Vector::Constant(1, arm_action(i)), arm_markers(arm_action(i), i >= 7, i));
+                    scheme.save(path);
+                  },
+                  [](const std::string& path) {
+                    const auto scheme = bodyscheme::BodyScheme::load(path);
+                    const int n = scheme->config().n_parts;
+                    const Vector a = Vector::Constant(scheme->config().n_actions, 0.25);
+                    if (scheme->has_structure()) (void)scheme->predict(a);
+                    std::vector<std::optional<bodyscheme::Pose>> observed(static_cast<std::size_t>(n));
+                    const auto y = arm_markers(0.25, false, 0);
+                    observed[0] = y[0];
+                    observed[static_cast<std::size_t>(n - 1)] = y[1];
+                    scheme->observe(a, observed);
                   }});
   return list;
 }

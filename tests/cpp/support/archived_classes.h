@@ -6,7 +6,8 @@
 // The archived classes are the ones whose save() writes an ArchiveWriter
 // (grep ArchiveWriter cpp/src): IncrementalGP, LocalGPSet, SSGPR,
 // GaussianProcess (whose kernel is archived inside it), EchoStateNetwork,
-// HebbianPCA, BayesianLinearRegression, RidgeReadout, PCESN and GaussianMixture. Classes with
+// HebbianPCA, BayesianLinearRegression, RidgeReadout, PCESN, GaussianMixture,
+// LocalModel and BodyScheme. Classes with
 // variants that write different entries appear once per variant.
 #pragma once
 

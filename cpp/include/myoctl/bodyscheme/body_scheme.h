@@ -48,6 +48,15 @@
 // the predicted transforms along the tree's path from the root (a model of
 // (i, j) is used as Z_ij from i and as Z_ij⁻¹ from j).
 //
+// Archive (save/load, core/archive.h, type "BodyScheme"): the settings,
+// every local model (LocalModel's archive, with one copy of their shared
+// settings), the structure in use, the remembered structures, the patience
+// count and the recent samples new models are seeded from: a loaded body
+// scheme observes, samples and predicts bit for bit as the saved one would
+// have. Load checks every entry (ids in the pool, structures that are
+// spanning trees of the pool's models, parts and actions in range, counts
+// within the settings) and raises FormatError naming the file and the entry.
+//
 // Threading: none (observe and add_model change the model); the const
 // methods may run concurrently with each other. The Python binding holds a
 // per-object lock.
@@ -56,6 +65,7 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "myoctl/bodyscheme/local_model.h"
@@ -166,6 +176,9 @@ class BodyScheme {
   ReachResult reach_from(int part, const Eigen::Vector3d& target, const MatrixRef& starts, const VectorRef& lower,
                          const VectorRef& upper, int max_iterations = 200, double tolerance = 1e-5) const;
 
+  void save(const std::string& path) const;
+  static std::unique_ptr<BodyScheme> load(const std::string& path);
+
  private:
   struct Entry {
     int id;
@@ -183,6 +196,9 @@ class BodyScheme {
   // Puts `tree` (sorted model ids) first in the memory, dropping the oldest beyond `memory`.
   void remember(const std::vector<int>& tree);
   const LocalModel* find(int id) const;
+  // Why the models `ids` are not a structure (an id not in the pool, or not
+  // a spanning tree of the parts), or nullopt if they are one.
+  std::optional<std::string> tree_problem(const std::vector<int>& ids) const;
 
   BodySchemeConfig config_;
   std::vector<Entry> pool_;

@@ -51,16 +51,26 @@
 // at most 3 passes, O(W⁴);
 // predict() is O(W |A|) and allocates its result.
 //
+// Archive (save/load, core/archive.h): the settings, the training and test
+// windows and the counters; the GPs are refitted from the training window on
+// load (the fit is a function of the window, so the loaded model predicts
+// and learns bit for bit as the saved one). Load checks every entry (window
+// sizes, sorted distinct actions, proper rotations, errors >= 0) and raises
+// FormatError naming the file and the entry.
+//
 // Threading: the const methods may run concurrently; add() needs exclusive
 // access.
 #pragma once
 
 #include <deque>
+#include <memory>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "myoctl/bodyscheme/rigid_transform.h"
+#include "myoctl/core/archive.h"
 #include "myoctl/gp/gaussian_process.h"
 
 namespace myoctl::bodyscheme {
@@ -80,6 +90,10 @@ struct LocalModelConfig {
   double threshold_rotation() const { return 3.0 * sigma_rotation; }
   // Throws std::invalid_argument naming the first field out of range.
   void validate() const;
+  // Under key prefix `prefix` of an open archive; load_from checks each
+  // field's range (FormatError) and validate().
+  void save_to(ArchiveWriter& w, const std::string& prefix) const;
+  static LocalModelConfig load_from(const ArchiveReader& r, const std::string& prefix);
 };
 
 // The model's record of one sample it predicted before training on it.
@@ -147,6 +161,16 @@ class LocalModel {
   // The error of the prediction at a against an observed z, without
   // learning.
   TransformError error(const VectorRef& a, const Pose& z) const;
+
+  // Archive of type "LocalModel" (see the top of this file).
+  void save(const std::string& path) const;
+  static std::unique_ptr<LocalModel> load(const std::string& path);
+  // The model's state (not its settings) under key prefix `prefix` of an
+  // open archive, and back with the settings `config` (BodyScheme stores
+  // its models this way, with one copy of their shared settings).
+  void save_to(ArchiveWriter& w, const std::string& prefix) const;
+  static std::unique_ptr<LocalModel> load_from(const ArchiveReader& r, const std::string& prefix,
+                                               const LocalModelConfig& config);
 
  private:
   struct Sample {

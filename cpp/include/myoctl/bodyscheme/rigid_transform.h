@@ -30,6 +30,9 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m);
 Eigen::Matrix<double, 12, 1> to_components(const Pose& z);
 // The inverse, re-normalising the rotation with nearest_rotation().
 Pose from_components(const Eigen::Ref<const Eigen::Matrix<double, 12, 1>>& c);
+// The inverse as it is, without re-normalising: the pose whose components
+// are c, bit for bit (an archived pose).
+Pose from_exact_components(const Eigen::Ref<const Eigen::Matrix<double, 12, 1>>& c);
 
 struct TransformError {
   double translation = 0.0;  // m

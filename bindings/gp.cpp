@@ -471,6 +471,12 @@ J_mean_x : (M, D) ndarray
     ∂mean/∂x.
 J_var_x : (D,) ndarray
     ∂var/∂x (zero where the variance floor is active).)")
+      .def("leave_one_out_means", read_method(&GaussianProcess::leave_one_out_means), "T"_a, R"(Leave-one-out means (R&W Eq. 5.12).
+
+Row i is the mean at X[i] of the GP with the same kernel fitted to every
+point but i, for targets T (N, M') (the fitted Y gives the fit's own
+leave-one-out predictions): N refits from one factorisation, O(N³ + N² M').
+Needs a fit to at least 2 points.)")
       .def("log_marginal_likelihood", read_method(&GaussianProcess::log_marginal_likelihood),
            "log p(Y | X, θ), summed over the M outputs.")
       .def("log_marginal_likelihood_grad", read_method(&GaussianProcess::log_marginal_likelihood_grad),

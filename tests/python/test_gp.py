@@ -605,3 +605,24 @@ def test_mean_only_predictions_match_the_full_ones_and_a_numpy_gp():
         np.testing.assert_allclose(model.predict_mean(Xq[3]), means[3], rtol=1e-9, atol=1e-12)
         with pytest.raises(ValueError, match="x"):
             model.predict_mean(np.ones(3))
+
+
+def test_leave_one_out_means_match_scikit_learn_refits():
+    """GaussianProcess.leave_one_out_means against N refits of scikit-learn's
+    exact GP with the same fixed kernel (no optimiser, no normalisation)."""
+    from sklearn.gaussian_process import GaussianProcessRegressor
+    from sklearn.gaussian_process.kernels import RBF, ConstantKernel
+
+    rng = np.random.default_rng(3)
+    X = rng.uniform(-1, 1, (20, 2))
+    Y = np.column_stack([np.sin(2 * X[:, 0]) + X[:, 1], np.cos(X[:, 1])]) + 0.05 * rng.standard_normal((20, 2))
+    g = gp.GaussianProcess(gp.SEKernel([0.7, 1.1], 1.5, 0.01))
+    g.fit(X, Y)
+    loo = g.leave_one_out_means(Y)
+    kernel = ConstantKernel(1.5, "fixed") * RBF([0.7, 1.1], "fixed")
+    for i in range(20):
+        others = np.arange(20) != i
+        ref = GaussianProcessRegressor(kernel, alpha=0.01, optimizer=None).fit(X[others], Y[others])
+        np.testing.assert_allclose(loo[i], ref.predict(X[i:i + 1])[0], rtol=0, atol=1e-9)
+    with pytest.raises(ValueError, match="T"):
+        g.leave_one_out_means(np.zeros((19, 1)))

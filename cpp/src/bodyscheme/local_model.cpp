@@ -132,9 +132,11 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   return scored;
 }
 
-SampleError LocalModel::score(const VectorRef& a, const Pose& z) const {
+SampleError LocalModel::score(const VectorRef& a, const Pose& z) const { return score_prediction(predict(a), z); }
+
+SampleError LocalModel::score_prediction(const Pose& predicted, const Pose& z) const {
   SampleError s;
-  s.error = error(a, z);
+  s.error = transform_error(predicted, z);
   const double gate = config_.outlier_factor;
   s.outlier = s.error.translation > gate * config_.threshold_translation() ||
               s.error.rotation > gate * config_.threshold_rotation();
@@ -157,6 +159,15 @@ void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool 
                                 ? samples.size() - static_cast<std::size_t>(config_.train_window)
                                 : 0;
   const std::size_t n = samples.size() - first;
+  const auto sample = [&](std::size_t k) -> const std::pair<Vector, Pose>& { return samples[first + k]; };
+  // Trains on the samples k with keep(k).
+  const auto fit_on = [&](auto&& keep) {
+    train_.clear();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (keep(k)) push_training(sample(k).first, sample(k).second);
+    }
+    refit();
+  };
   std::vector<char> keep(n, 1);  // the samples the fits learn from
   if (score_leave_one_out && n >= 2) {
     // Each sample predicted by the model fitted to the others: an
@@ -167,16 +178,21 @@ void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool 
     constexpr int kMaxPasses = 3;
     std::vector<SampleError> scores(n);
     for (int pass = 0; pass < kMaxPasses; ++pass) {
+      const auto kept = static_cast<std::size_t>(std::count(keep.begin(), keep.end(), 1));
+      // The fit to the kept samples predicts each left-out one (for it, the
+      // others kept are exactly the kept samples).
+      fit_on([&](std::size_t k) { return keep[k] != 0; });
       for (std::size_t k = 0; k < n; ++k) {
-        // Every other sample an outlier: score against them all.
-        bool other_kept = false;
-        for (std::size_t i = 0; i < n; ++i) other_kept = other_kept || (i != k && keep[i]);
-        train_.clear();
-        for (std::size_t i = 0; i < n; ++i) {
-          if (i != k && (keep[i] || !other_kept)) push_training(samples[first + i].first, samples[first + i].second);
-        }
-        refit();
-        scores[k] = score(samples[first + k].first, samples[first + k].second);
+        if (!keep[k]) scores[k] = score(sample(k).first, sample(k).second);
+      }
+      if (kept >= 2) {
+        score_kept_leave_one_out(keep, samples, first, scores);
+      } else {
+        // One kept sample: every other sample an outlier, it is scored
+        // against them all.
+        const std::size_t only = static_cast<std::size_t>(std::find(keep.begin(), keep.end(), 1) - keep.begin());
+        fit_on([&](std::size_t k) { return k != only; });
+        scores[only] = score(sample(only).first, sample(only).second);
       }
       std::vector<char> inliers(n);
       for (std::size_t k = 0; k < n; ++k) inliers[k] = !scores[k].outlier;
@@ -186,12 +202,47 @@ void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool 
     }
     for (const SampleError& s : scores) record(s);
     seed_scores_ = static_cast<int>(n);
-    train_.clear();
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (keep[i]) push_training(samples[first + i].first, samples[first + i].second);
+  fit_on([&](std::size_t k) { return keep[k] != 0; });
+}
+
+void LocalModel::score_kept_leave_one_out(const std::vector<char>& keep,
+                                          const std::vector<std::pair<Vector, Pose>>& samples, std::size_t first,
+                                          std::vector<SampleError>& scores) const {
+  // The model is fitted to the kept samples (train_, in order). Left out of
+  // the fit, kept sample i would be predicted as
+  //   m₋ᵢ + g_i(z − m₋ᵢ 1) = m₋ᵢ + g_i(z − m 1) + (m − m₋ᵢ) g_i(1),
+  // with m the window mean, m₋ᵢ the others' mean and g_i the GP's
+  // leave-one-out mean (linear in the targets; GaussianProcess::
+  // leave_one_out_means): one factorisation instead of a refit per sample.
+  // The kernel keeps the window's signal variances (a refit would take the
+  // others'), as in the GP's standard leave-one-out (R&W §5.4.2).
+  const Index n = static_cast<Index>(train_.size());
+  Matrix loo(n, 12), loo_ones(n, 12);
+  if (complexity() > 0) {
+    Matrix R(n, 10), T(n, 4);
+    for (Index i = 0; i < n; ++i) {
+      const auto residual = (train_[static_cast<std::size_t>(i)].z - mean_).eval();
+      R.row(i) << residual.head<9>().transpose(), 1.0;
+      T.row(i) << residual.tail<3>().transpose(), 1.0;
+    }
+    const Matrix r = rotation_gp_->leave_one_out_means(R), t = translation_gp_->leave_one_out_means(T);
+    loo << r.leftCols(9), t.leftCols(3);
+    loo_ones << r.col(9).replicate(1, 9), t.col(3).replicate(1, 3);
+  } else {
+    loo.setZero();
+    loo_ones.setZero();
   }
-  refit();
+  Index i = 0;
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    if (!keep[k]) continue;
+    const auto& z = train_[static_cast<std::size_t>(i)].z;
+    const Eigen::Matrix<double, 12, 1> others_mean = (static_cast<double>(n) * mean_ - z) / static_cast<double>(n - 1);
+    const Eigen::Matrix<double, 12, 1> predicted =
+        others_mean + loo.row(i).transpose() + (mean_ - others_mean).cwiseProduct(loo_ones.row(i).transpose());
+    scores[k] = score_prediction(from_components(predicted), samples[first + k].second);
+    ++i;
+  }
 }
 
 void LocalModel::push_training(const VectorRef& a, const Pose& z) {
@@ -230,8 +281,8 @@ Pose LocalModel::predict(const VectorRef& a) const {
   Eigen::Matrix<double, 12, 1> c = mean_;
   if (complexity() > 0) {
     const Vector x = select(a);
-    c.head<9>() += rotation_gp_->predict(x).mean;
-    c.tail<3>() += translation_gp_->predict(x).mean;
+    c.head<9>() += rotation_gp_->predict_mean(x);
+    c.tail<3>() += translation_gp_->predict_mean(x);
   }
   return from_components(c);
 }

@@ -90,6 +90,18 @@ Vector GaussianProcess::predict_mean(const VectorRef& x) const {
   return mean;
 }
 
+Matrix GaussianProcess::leave_one_out_means(const MatrixRef& T) const {
+  require_fitted("leave_one_out_means");
+  if (n_ < 2) throw StateError("GaussianProcess.leave_one_out_means: needs a fit to at least 2 points");
+  check_shape("T", T, n_, -1);
+  check_finite("T", T);
+  // K_y⁻¹ = L⁻ᵀ L⁻¹: its diagonal is the squared column norms of L⁻¹.
+  const Matrix L_inv = L_.triangularView<Eigen::Lower>().solve(Matrix::Identity(n_, n_));
+  const Vector inv_diag = L_inv.colwise().squaredNorm().transpose();
+  const Matrix Kinv_T = L_inv.transpose() * (L_inv * T);
+  return T - (Kinv_T.array().colwise() / inv_diag.array()).matrix();
+}
+
 Matrix GaussianProcess::predict_mean_batch(const MatrixRef& Xq) const {
   require_fitted("predict_mean_batch");
   check_shape("X", Xq, -1, X_.cols());

@@ -4,7 +4,11 @@
 // it changes back, and checks its arguments.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "myoctl/bodyscheme/local_model.h"
+#include "myoctl/gp/gaussian_process.h"
+#include "myoctl/gp/se_kernel.h"
 #include "planar_chain.h"
 
 namespace myoctl::bodyscheme {
@@ -175,21 +179,55 @@ TEST(LocalModel, SeedScoresEachSampleLeaveOneOutSoARightModelIsValidAtOnce) {
   EXPECT_EQ(m.n_train(), 15);
   ASSERT_EQ(m.test_error().n, 15);
   EXPECT_TRUE(m.valid());
-  // Each score is the error of a model fitted to the other 14 (the plain
-  // reference: a fresh model seeded without the sample).
-  double translation = 0.0, rotation = 0.0;
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    auto others = samples;
-    others.erase(others.begin() + static_cast<std::ptrdiff_t>(k));
-    LocalModel r(1, 2, {1}, 2, noisy_config());
-    r.seed(others);
-    const auto e = r.error(samples[k].first, samples[k].second);
+  // Each score is the error of a model fitted to the other 14: the plain
+  // reference refits two GPs per sample, on the others' residuals from the
+  // others' mean, with the kernel of the whole window (its signal variances:
+  // the components' mean variance, as LocalModel's refit sets them).
+  const LocalModelConfig c = noisy_config();
+  Matrix Z(15, 12), A(15, 1);
+  for (Index i = 0; i < 15; ++i) {
+    Z.row(i) = to_components(samples[static_cast<std::size_t>(i)].second).transpose();
+    A(i, 0) = samples[static_cast<std::size_t>(i)].first(1);
+  }
+  const Matrix centred = Z.rowwise() - Z.colwise().mean();
+  const double rot_noise = c.sigma_rotation * c.sigma_rotation / 3.0;
+  const double trans_noise = c.sigma_translation * c.sigma_translation / 3.0;
+  const double rot_signal = std::max(centred.leftCols(9).squaredNorm() / (9.0 * 15), rot_noise);
+  const double trans_signal = std::max(centred.rightCols(3).squaredNorm() / (3.0 * 15), trans_noise);
+  double translation = 0.0, rotation = 0.0, refit_translation = 0.0, refit_rotation = 0.0;
+  for (Index k = 0; k < 15; ++k) {
+    Matrix A_others(14, 1), Z_others(14, 12);
+    for (Index i = 0, r = 0; i < 15; ++i) {
+      if (i == k) continue;
+      A_others.row(r) = A.row(i);
+      Z_others.row(r++) = Z.row(i);
+    }
+    const Eigen::Matrix<double, 1, 12> others_mean = Z_others.colwise().mean();
+    const Matrix residual = Z_others.rowwise() - others_mean;
+    gp::GaussianProcess rot(gp::SEKernel(Vector::Constant(1, c.lengthscale), rot_signal, rot_noise));
+    gp::GaussianProcess trans(gp::SEKernel(Vector::Constant(1, c.lengthscale), trans_signal, trans_noise));
+    rot.fit(A_others, residual.leftCols(9));
+    trans.fit(A_others, residual.rightCols(3));
+    Eigen::Matrix<double, 12, 1> predicted = others_mean.transpose();
+    predicted.head<9>() += rot.predict(A.row(k).transpose()).mean;
+    predicted.tail<3>() += trans.predict(A.row(k).transpose()).mean;
+    const auto e = transform_error(from_components(predicted), samples[static_cast<std::size_t>(k)].second);
     translation += e.translation;
     rotation += e.rotation;
+    // A model seeded on the others (its kernel from the 14): close to it.
+    auto others = samples;
+    others.erase(others.begin() + k);
+    LocalModel refit(1, 2, {1}, 2, c);
+    refit.seed(others);
+    const auto f = refit.error(samples[static_cast<std::size_t>(k)].first, samples[static_cast<std::size_t>(k)].second);
+    refit_translation += f.translation;
+    refit_rotation += f.rotation;
   }
   EXPECT_EQ(m.test_error().inliers, 15);
   EXPECT_NEAR(m.test_error().translation, translation / 15, 1e-12);
   EXPECT_NEAR(m.test_error().rotation, rotation / 15, 1e-12);
+  EXPECT_NEAR(m.test_error().translation, refit_translation / 15, 0.02 * refit_translation / 15);
+  EXPECT_NEAR(m.test_error().rotation, refit_rotation / 15, 0.02 * refit_rotation / 15);
   // The final fit is the one seed() makes without scoring.
   LocalModel plain(1, 2, {1}, 2, noisy_config());
   plain.seed(samples);

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 
 #include "gp_test_util.h"
+#include "myoctl/core/errors.h"
 #include "myoctl/gp/gaussian_process.h"
 #include "myoctl/gp/linear_kernel.h"
 #include "myoctl/gp/se_kernel.h"
@@ -53,6 +54,33 @@ TEST(GaussianProcess, PredictionsEqualTheDenseFormulaWithAnLUSolve) {
     EXPECT_LT((means.row(i).transpose() - p.mean).norm(), 1e-12);
     EXPECT_NEAR(vars[i], p.variance, 1e-12);
   }
+}
+
+TEST(GaussianProcess, LeaveOneOutMeansEqualRefitsWithoutEachPoint) {
+  const Data d = make_data(25, 3, 2, 4);
+  const SEKernel k = kernel3();
+  GaussianProcess gp(k);
+  gp.fit(d.X, d.Y);
+  Rng rng(5);
+  Matrix T(25, 3);
+  T << d.Y, test::uniform_matrix(25, 1, -2, 2, rng);  // the fitted targets and another column
+  const Matrix loo = gp.leave_one_out_means(T);
+  for (Index i = 0; i < 25; ++i) {
+    Matrix X_others(24, 3), T_others(24, 3);
+    for (Index j = 0, r = 0; j < 25; ++j) {
+      if (j == i) continue;
+      X_others.row(r) = d.X.row(j);
+      T_others.row(r++) = T.row(j);
+    }
+    GaussianProcess refit(k);
+    refit.fit(X_others, T_others);
+    EXPECT_LT((loo.row(i).transpose() - refit.predict(d.X.row(i).transpose()).mean).norm(), 1e-9) << "point " << i;
+  }
+  EXPECT_THROW((void)gp.leave_one_out_means(Matrix::Zero(24, 1)), std::invalid_argument);
+  EXPECT_THROW((void)GaussianProcess(k).leave_one_out_means(T), StateError);
+  GaussianProcess one(k);
+  one.fit(d.X.topRows(1), d.Y.topRows(1));
+  EXPECT_THROW((void)one.leave_one_out_means(d.Y.topRows(1)), StateError);
 }
 
 TEST(GaussianProcess, PredictWithGradMatchesCentralDifferences) {

@@ -47,8 +47,9 @@
 // errors, from the other body state, are then dropped from the window.
 //
 // Cost: add() refits two GPs of at most train_window points, O(W³) and
-// allocating; seed() with leave-one-out scoring refits W times per pass,
-// at most 3 passes, O(W⁴);
+// allocating; seed() with leave-one-out scoring fits once per pass (at most
+// 3 passes) and takes every sample's leave-one-out prediction from that one
+// factorisation, O(W³) per pass;
 // predict() is O(W |A|) and allocates its result.
 //
 // Archive (save/load, core/archive.h): the settings, the training and test
@@ -132,7 +133,9 @@ class LocalModel {
   // samples): the training window takes the last train_window of them, one
   // refit. With score_leave_one_out (and at least 2 of them), each of those
   // is first scored as add() scores a sample, predicted by the model fitted
-  // to the others (leave-one-out: every test error out of sample), so the
+  // to the others (leave-one-out: every test error out of sample; the
+  // window mean is the others', the kernel's signal variances the whole
+  // window's, as in a GP's leave-one-out with fixed hyperparameters), so the
   // model can be valid at once; the scoring is repeated without the
   // outliers it finds (at most 3 passes, until they stay the same), and
   // the final fit leaves them out. Without, its test window fills from
@@ -182,6 +185,11 @@ class LocalModel {
   void push_training(const VectorRef& a, const Pose& z);
   // The error of the prediction of (a, z) and the outlier gate.
   SampleError score(const VectorRef& a, const Pose& z) const;
+  SampleError score_prediction(const Pose& predicted, const Pose& z) const;
+  // seed(): scores[k] for each kept sample k (keep[k], at least 2 of them,
+  // the model fitted to them), predicted by the fit to the other kept ones.
+  void score_kept_leave_one_out(const std::vector<char>& keep, const std::vector<std::pair<Vector, Pose>>& samples,
+                                std::size_t first, std::vector<SampleError>& scores) const;
   // Puts a score into the test window.
   void record(const SampleError& s);
   // At least min_test test samples, min_inlier_fraction of them inliers.

@@ -117,6 +117,15 @@ class GaussianProcess {
     return std::as_const(*this).predict_with_grad_into(x, mean, J_mean_x, J_var_x, ws_);
   }
 
+  // Leave-one-out means (Rasmussen & Williams, Eq. 5.12): row i is the mean
+  // at X_i of the GP with the same kernel fitted to every point but i,
+  //   μ₋ᵢ = T_i − [K_y⁻¹ T]_i / [K_y⁻¹]_ii,
+  // for targets T (N×M', finite; T = the fitted Y gives the fit's own
+  // leave-one-out predictions). The same numbers as N refits on N − 1
+  // points (to rounding), from the one factorisation: O(N³ + N² M').
+  // Needs N >= 2 (StateError before fit, std::invalid_argument for T).
+  Matrix leave_one_out_means(const MatrixRef& T) const;
+
   // log p(Y | X, θ) summed over outputs:
   //   -½ Σ_m y_mᵀ α_m - M Σ_i log L_ii - ½ N M log 2π
   double log_marginal_likelihood() const;

@@ -111,6 +111,9 @@ void bind_configs(py::module_& m) {
       .def_readwrite("patience_from_first_failure", &BodySchemeConfig::patience_from_first_failure,
                      "True: patience counts from the first sample of the failing run that made the "
                      "structure invalid; False: from the sample in which it turned invalid")
+      .def_readwrite("rival_recall", &BodySchemeConfig::rival_recall,
+                     "True: a remembered model that predicts a sample the structure's model of the same "
+                     "parts mispredicts replaces it at once (body_scheme.h)")
       .def_readwrite("max_models", &BodySchemeConfig::max_models, "pool size limit, >= 1")
       .def_readwrite("start_empty", &BodySchemeConfig::start_empty,
                      "True: no models at construction (an engineered start with add_model)")
@@ -131,6 +134,8 @@ void bind_results(py::module_& m) {
       .def_readonly("tree_found", &ObserveReport::tree_found)
       .def_readonly("layer", &ObserveReport::layer, "highest complexity of the tree, -1 without one")
       .def_readonly("models_sampled", &ObserveReport::models_sampled)
+      .def_readonly("models_recalled", &ObserveReport::models_recalled,
+                    "remembered models that replaced a structure model (rival recall)")
       .def_readonly("models_dropped", &ObserveReport::models_dropped);
   py::class_<StructureEdge>(m, "StructureEdge", "One local model of the structure in use.")
       .def_readonly("from_part", &StructureEdge::from)
@@ -224,6 +229,12 @@ Threading: not thread-safe; calls on one object are serialised by its lock.
       .def_property_readonly("trained", locked(&LocalModel::trained))
       .def_property_readonly("valid", locked(&LocalModel::valid))
       .def_property_readonly("established", locked(&LocalModel::established))
+      .def_property_readonly("superseded", locked(&LocalModel::superseded),
+                             "invalid until recalled: a rival predicted a sample it mispredicted")
+      .def("supersede", locked(&LocalModel::supersede),
+           "Mark an established model invalid (frozen) until it is recalled; RuntimeError if not established.")
+      .def("recall", locked(&LocalModel::recall),
+           "Make a frozen model whose last scored sample is within the thresholds valid again on that sample.")
       .def_property_readonly("n_train", locked(&LocalModel::n_train))
       .def_property_readonly("n_scored", locked(&LocalModel::n_scored), "samples scored since the model was made")
       .def_property_readonly("test_error", locked(&LocalModel::test_error))

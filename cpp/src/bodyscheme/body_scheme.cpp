@@ -133,6 +133,10 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
 
   ObserveReport report;
   const long long t = samples_++;
+  const auto rivals = find_rivals(a, observed);
+  for (const auto& [in_use, rival] : rivals) {
+    if (!pool_[in_use].model->superseded()) pool_[in_use].model->supersede();
+  }
   for (Entry& e : pool_) {
     const auto& yi = observed[e.model->from()];
     const auto& yj = observed[e.model->to()];
@@ -151,6 +155,11 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
       e.within_run = 0;
       if (e.failing_since < 0) e.failing_since = t;
     }
+  }
+  for (const auto& [in_use, rival] : rivals) {
+    // Two structure edges may share a rival only if they join the same parts (never in a tree).
+    if (!pool_[rival].model->valid()) pool_[rival].model->recall();
+    ++report.models_recalled;
   }
   recent_.push_back({a, observed});
   if (static_cast<int>(recent_.size()) > config_.patience) recent_.pop_front();
@@ -210,6 +219,46 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
     recent_.clear();
   }
   return report;
+}
+
+std::vector<std::pair<std::size_t, std::size_t>> BodyScheme::find_rivals(
+    const VectorRef& a, const std::vector<std::optional<Pose>>& observed) const {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  if (!config_.rival_recall) return out;
+  const auto index_of = [&](int id) {
+    return static_cast<std::size_t>(
+        std::find_if(pool_.begin(), pool_.end(), [&](const Entry& e) { return e.id == id; }) - pool_.begin());
+  };
+  const auto relative = [](const LocalModel& m, const SampleError& s) {
+    return s.error.translation / m.config().threshold_translation() + s.error.rotation / m.config().threshold_rotation();
+  };
+  for (int id : tree_) {
+    const std::size_t k = index_of(id);
+    const LocalModel& m = *pool_[k].model;
+    const auto& yi = observed[m.from()];
+    const auto& yj = observed[m.to()];
+    if (!yi || !yj || !m.trained() || !m.established()) continue;
+    const Pose z = relative_transform(*yi, *yj);
+    if (m.within_thresholds(m.score(a, z))) continue;
+    // The remembered frozen model of the same parts that predicts the sample best, if any does.
+    std::size_t best = pool_.size();
+    double best_error = 0.0;
+    for (std::size_t r = 0; r < pool_.size(); ++r) {
+      const Entry& e = pool_[r];
+      const LocalModel& rival = *e.model;
+      if (r == k || rival.from() != m.from() || rival.to() != m.to() || !rival.trained() || !rival.established() ||
+          rival.valid() || !remembered(e.id)) {
+        continue;
+      }
+      const SampleError s = rival.score(a, z);
+      if (rival.within_thresholds(s) && (best == pool_.size() || relative(rival, s) < best_error)) {
+        best = r;
+        best_error = relative(rival, s);
+      }
+    }
+    if (best < pool_.size()) out.emplace_back(k, best);
+  }
+  return out;
 }
 
 int BodyScheme::sample_across_components() {
@@ -392,6 +441,7 @@ void BodyScheme::save(const std::string& path) const {
   w.put("memory", static_cast<std::int64_t>(c.memory));
   w.put("score_seed_window", static_cast<std::int64_t>(c.score_seed_window));
   w.put("patience_from_first_failure", static_cast<std::int64_t>(c.patience_from_first_failure));
+  w.put("rival_recall", static_cast<std::int64_t>(c.rival_recall));
   w.put("max_models", static_cast<std::int64_t>(c.max_models));
   w.put("start_empty", static_cast<std::int64_t>(c.start_empty));
   c.local.save_to(w, "local.");
@@ -447,6 +497,7 @@ std::unique_ptr<BodyScheme> BodyScheme::load(const std::string& path) {
   c.memory = static_cast<int>(r.get_int("memory", 1, kMaxInt));
   c.score_seed_window = r.get_bool("score_seed_window");
   c.patience_from_first_failure = r.get_bool("patience_from_first_failure");
+  c.rival_recall = r.get_bool("rival_recall");
   c.max_models = static_cast<int>(r.get_int("max_models", 1, kMaxInt));
   c.start_empty = r.get_bool("start_empty");
   c.local = LocalModelConfig::load_from(r, "local.");

@@ -110,6 +110,8 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
     // Recall: the body is back in the state this frozen model describes,
     // shown by as many samples in a row as noticed the change. The older
     // test errors belong to the other state; keep the recent ones.
+    superseded_ = false;
+    rival_recalled_ = false;
     while (static_cast<int>(test_.size()) > config_.change_samples) test_.pop_front();
   }
   const bool now_valid = valid();
@@ -132,7 +134,26 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   return scored;
 }
 
-SampleError LocalModel::score(const VectorRef& a, const Pose& z) const { return score_prediction(predict(a), z); }
+SampleError LocalModel::score(const VectorRef& a, const Pose& z) const {
+  check_pose("z", z);
+  return score_prediction(predict(a), z);
+}
+
+void LocalModel::supersede() {
+  if (!established_) throw StateError("LocalModel::supersede: the model is not established (only an established model is frozen)");
+  superseded_ = true;
+  rival_recalled_ = false;
+}
+
+void LocalModel::recall() {
+  if (!established_ || valid()) throw StateError("LocalModel::recall: the model is not frozen (established and invalid)");
+  if (test_.empty() || !within_thresholds(test_.back())) {
+    throw StateError("LocalModel::recall: its last scored sample is not within the thresholds");
+  }
+  while (test_.size() > 1) test_.pop_front();
+  superseded_ = false;
+  rival_recalled_ = true;
+}
 
 SampleError LocalModel::score_prediction(const Pose& predicted, const Pose& z) const {
   SampleError s;
@@ -327,7 +348,11 @@ bool LocalModel::valid() const {
   const TestError t = test_error();
   // An established model has been valid on min_test samples before: after a
   // recall, the change_samples that recalled it suffice.
-  const int needed = established_ ? std::min(config_.min_test, config_.change_samples) : config_.min_test;
+  // Recalled by a rival, the one sample that told the two apart suffices.
+  if (superseded_) return false;
+  const int needed = !established_  ? config_.min_test
+                     : rival_recalled_ ? 1
+                                       : std::min(config_.min_test, config_.change_samples);
   return t.n >= needed && !last_samples_all(config_.change_samples, false) &&
          t.inlier_fraction() >= config_.min_inlier_fraction && t.translation < config_.threshold_translation() &&
          t.rotation < config_.threshold_rotation();
@@ -372,6 +397,8 @@ void LocalModel::save_to(ArchiveWriter& w, const std::string& prefix) const {
   w.put(prefix + "test_rotation", rotation);
   w.put(prefix + "test_outlier", outlier);
   w.put(prefix + "established", static_cast<std::int64_t>(established_ ? 1 : 0));
+  w.put(prefix + "superseded", static_cast<std::int64_t>(superseded_ ? 1 : 0));
+  w.put(prefix + "rival_recalled", static_cast<std::int64_t>(rival_recalled_ ? 1 : 0));
   w.put(prefix + "seed_scores", static_cast<std::int64_t>(seed_scores_));
   w.put(prefix + "n_scored", static_cast<std::int64_t>(n_scored_));
 }
@@ -421,6 +448,14 @@ std::unique_ptr<LocalModel> LocalModel::load_from(const ArchiveReader& r, const 
     model->test_.push_back({{translation(i), rotation(i)}, outlier[static_cast<std::size_t>(i)] != 0});
   }
   model->established_ = r.get_bool(key("established"));
+  model->superseded_ = r.get_bool(key("superseded"));
+  model->rival_recalled_ = r.get_bool(key("rival_recalled"));
+  if ((model->superseded_ || model->rival_recalled_) && !model->established_) {
+    r.fail("entry '" + key("superseded") + "' / '" + key("rival_recalled") + "': set on a model not established");
+  }
+  if (model->superseded_ && model->rival_recalled_) {
+    r.fail("entry '" + key("superseded") + "': set with '" + key("rival_recalled") + "'");
+  }
   model->seed_scores_ = static_cast<int>(r.get_int(key("seed_scores"), 0, config.train_window));
   model->n_scored_ = r.get_int(key("n_scored"), m, kMaxArchivedCount);
   if (model->trained()) {

@@ -158,6 +158,90 @@ TEST(BodyScheme, DetectsABlockedJointRecoversAndReturnsAfterTheRepair) {
   EXPECT_EQ(sampled, 0);
 }
 
+// Block, recover, repair and block again at the same angle: the samples from
+// the repair until the moving joint's model is back in the structure, and
+// from the second block until the rigid one is (-1: not within 30), with
+// the models sampled meanwhile and the remembered models recalled.
+struct Returns {
+  int after_repair = -1, after_block_again = -1, sampled = 0, recalled = 0;
+};
+Returns returns_to_remembered_states(bool rival_recall) {
+  auto chain = noisy_chain(2);
+  BodySchemeConfig c = config_for(chain);
+  c.rival_recall = rival_recall;
+  BodyScheme scheme(c);
+  Rng rng(12);
+  babble(scheme, chain, rng, 60);
+  chain.block(1, 0.4);
+  babble(scheme, chain, rng, 60);
+  const auto rigid = std::make_tuple(1, 2, std::vector<int>{});
+  const auto moving = std::make_tuple(1, 2, std::vector<int>{1});
+  EXPECT_EQ(links(scheme)[1], rigid);
+  Returns out;
+  const auto until = [&](const std::tuple<int, int, std::vector<int>>& link) {
+    for (int t = 0; t < 30; ++t) {
+      const Vector q = rng.uniform_vector(2, -1.2, 1.2);
+      const ObserveReport r = scheme.observe(q, chain.observe(q, rng));
+      out.sampled += r.models_sampled;
+      out.recalled += r.models_recalled;
+      if (r.tree_found && links(scheme)[1] == link) return t;
+    }
+    return -1;
+  };
+  chain.release(1);
+  out.after_repair = until(moving);
+  babble(scheme, chain, rng, 30);
+  chain.block(1, 0.4);
+  out.after_block_again = until(rigid);
+  return out;
+}
+
+TEST(BodyScheme, RivalRecallReturnsToARememberedStateOnTheFirstSampleThatTellsThemApart) {
+  const int k = BodySchemeConfig().local.change_samples;
+  const Returns rival = returns_to_remembered_states(true);
+  const Returns usual = returns_to_remembered_states(false);
+  // Without: change_samples in a row beyond for the one model, within for the
+  // other (a sample near the stuck angle tells nothing: a few more).
+  EXPECT_GE(usual.after_repair, k - 1);
+  EXPECT_GE(usual.after_block_again, k - 1);
+  EXPECT_EQ(usual.recalled, 0);
+  // With: at the first sample that tells the two apart, whichever state.
+  EXPECT_GE(rival.after_repair, 0);
+  EXPECT_LT(rival.after_repair, k - 1);
+  EXPECT_GE(rival.after_block_again, 0);
+  EXPECT_LT(rival.after_block_again, k - 1);
+  EXPECT_GE(rival.recalled, 2);
+  // Neither sampled a new model: the remembered ones explained the body.
+  EXPECT_EQ(rival.sampled, 0);
+  EXPECT_EQ(usual.sampled, 0);
+}
+
+TEST(BodyScheme, FlippedAndMissingTagsSwitchToNoRival) {
+  auto chain = noisy_chain(2);
+  BodyScheme scheme(config_for(chain));
+  Rng rng(12);
+  babble(scheme, chain, rng, 60);
+  chain.block(1, 0.4);
+  babble(scheme, chain, rng, 60);
+  chain.release(1);
+  babble(scheme, chain, rng, 30);
+  ASSERT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {1}}}));
+  // A remembered rigid model of link (1, 2) is there; a flipped tag is beyond
+  // the thresholds of both, so the structure stays.
+  chain.flipped = 0.1;
+  chain.missing = 0.1;
+  int recalled = 0, outliers = 0;
+  for (int t = 0; t < 300; ++t) {
+    const Vector q = rng.uniform_vector(2, -1.2, 1.2);
+    const ObserveReport r = scheme.observe(q, chain.observe(q, rng));
+    recalled += r.models_recalled;
+    outliers += r.outliers;
+  }
+  EXPECT_GT(outliers, 20);
+  EXPECT_EQ(recalled, 0);
+  EXPECT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {1}}}));
+}
+
 // After a block that the structure takes `delay` samples to notice (the
 // end effector's marker unseen meanwhile): the samples from the block to
 // the first sampling of new models.

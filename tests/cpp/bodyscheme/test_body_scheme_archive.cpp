@@ -2,7 +2,7 @@
 // it saves to the same bytes, predicts the same poses and, fed the same
 // samples, scores, freezes, samples new models and finds structures bit for
 // bit as the original does (through a blocked joint, its detection and the
-// sampling that repairs it). Corruption of either archive is covered with
+// sampling that repairs it, and from a rival recall). Corruption of either archive is covered with
 // every other archived class (tests/cpp/core/test_archive_corruption.cpp).
 #include <gtest/gtest.h>
 
@@ -71,6 +71,7 @@ void expect_same_reports(const ObserveReport& a, const ObserveReport& b, int t) 
   EXPECT_EQ(a.layer, b.layer) << "sample " << t;
   EXPECT_EQ(a.models_sampled, b.models_sampled) << "sample " << t;
   EXPECT_EQ(a.models_dropped, b.models_dropped) << "sample " << t;
+  EXPECT_EQ(a.models_recalled, b.models_recalled) << "sample " << t;
 }
 
 TEST(BodySchemeArchive, ALoadedSchemeContinuesBitForBitThroughABlockAndItsRepair) {
@@ -119,6 +120,45 @@ TEST(BodySchemeArchive, ALoadedSchemeContinuesBitForBitThroughABlockAndItsRepair
     EXPECT_EQ(pa[k].position, pb[k].position);
     EXPECT_EQ(pa[k].rotation, pb[k].rotation);
   }
+  EXPECT_EQ(saved_bytes(*loaded, "b.bin"), saved_bytes(original, "a.bin"));
+}
+
+TEST(BodySchemeArchive, ALoadedSchemeContinuesBitForBitFromARivalRecall) {
+  auto chain = noisy_chain();
+  Rng rng(21);
+  BodyScheme original(config_for(chain));
+  for (const Sample& s : babble(chain, rng, 60)) original.observe(s.q, s.observed);
+  chain.block(1, 0.4);
+  for (const Sample& s : babble(chain, rng, 60)) original.observe(s.q, s.observed);
+  // Saved in the sample the repair is noticed in: the blocked state's model
+  // superseded, the moving joint's recalled on that one sample.
+  chain.release(1);
+  int recalled = 0;
+  for (int t = 0; t < 30 && recalled == 0; ++t) {
+    const Sample s = babble(chain, rng, 1)[0];
+    recalled = original.observe(s.q, s.observed).models_recalled;
+  }
+  ASSERT_GT(recalled, 0);
+  const test::ScratchFile file("body_scheme_recall.bin");
+  original.save(file.path());
+  const std::unique_ptr<BodyScheme> loaded = BodyScheme::load(file.path());
+  EXPECT_EQ(saved_bytes(*loaded, "body_scheme_recall_again.bin"), test::read_file(file.path()));
+  EXPECT_EQ(loaded->structure_valid(), original.structure_valid());
+  // On through the same failure again, recalled the same way.
+  const auto follow = [&](const std::vector<Sample>& samples) {
+    int recalls = 0;
+    for (std::size_t t = 0; t < samples.size(); ++t) {
+      const ObserveReport a = original.observe(samples[t].q, samples[t].observed);
+      const ObserveReport b = loaded->observe(samples[t].q, samples[t].observed);
+      expect_same_reports(a, b, static_cast<int>(t));
+      EXPECT_EQ(loaded->structure_valid(), original.structure_valid()) << "sample " << t;
+      recalls += a.models_recalled;
+    }
+    return recalls;
+  };
+  follow(babble(chain, rng, 10));
+  chain.block(1, 0.4);
+  EXPECT_GT(follow(babble(chain, rng, 20)), 0);
   EXPECT_EQ(saved_bytes(*loaded, "b.bin"), saved_bytes(original, "a.bin"));
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "myoctl/bodyscheme/local_model.h"
+#include "myoctl/core/errors.h"
 #include "myoctl/gp/gaussian_process.h"
 #include "myoctl/gp/se_kernel.h"
 #include "planar_chain.h"
@@ -150,6 +151,62 @@ TEST(LocalModel, FreezesWhenTheJointBlocksAndIsValidAgainWhenReleased) {
   EXPECT_GE(recalled, m.config().change_samples);
   EXPECT_LE(recalled, m.config().change_samples + 1);
   EXPECT_LT(m.test_error().n, 15);  // the failure-era errors were dropped
+}
+
+TEST(LocalModel, ASupersededModelIsFrozenUntilRecalledAndARecalledOneIsValidOnOneSample) {
+  auto chain = noisy_chain();
+  Rng rng(4);
+  LocalModel m(1, 2, {1}, 2, noisy_config());
+  feed(m, chain, rng, 10);
+  ASSERT_FALSE(m.established());
+  EXPECT_THROW(m.supersede(), StateError);  // only an established model is frozen
+  feed(m, chain, rng, 50);
+  ASSERT_TRUE(m.established());
+  ASSERT_TRUE(m.valid());
+  EXPECT_THROW(m.recall(), StateError);  // valid: nothing to recall
+
+  // One sample at q, far from where the blocked joint is stuck.
+  const auto add_at = [&](const Vector& q) {
+    const auto obs = chain.observe(q, rng);
+    return *m.add(q, relative_transform(*obs[1], *obs[2]));
+  };
+  const Vector far = Vector::Constant(2, -1.0);
+  const Vector probe = Vector::Constant(2, -0.4);
+
+  // Superseded (as by a rival that predicted the body's new state): invalid
+  // at once, and frozen: the changed body's sample is not learnt.
+  m.supersede();
+  EXPECT_TRUE(m.superseded());
+  EXPECT_FALSE(m.valid());
+  const Pose before = m.predict(probe);
+  chain.block(1, 0.5);
+  const long long scored = m.n_scored();
+  EXPECT_FALSE(m.within_thresholds(add_at(far)));
+  EXPECT_FALSE(m.valid());
+  EXPECT_EQ(m.n_scored(), scored + 1);
+  EXPECT_EQ(m.predict(probe).position, before.position);
+  EXPECT_THROW(m.recall(), StateError);  // its last sample is beyond the thresholds
+  // Back: one sample within is not enough by the usual rule (change_samples
+  // in a row)...
+  chain.release(1);
+  ASSERT_TRUE(m.within_thresholds(add_at(far)));
+  ASSERT_GT(m.config().change_samples, 1);
+  EXPECT_FALSE(m.valid());
+  // ...but recall() makes it valid on that one sample, the older test errors
+  // dropped, and it learns again.
+  m.recall();
+  EXPECT_FALSE(m.superseded());
+  EXPECT_TRUE(m.valid());
+  EXPECT_EQ(m.test_error().n, 1);
+  feed(m, chain, rng, 1);
+  EXPECT_TRUE(m.valid());
+  EXPECT_NE(m.predict(probe).position, before.position);
+
+  // Superseded again, then recalled by the usual rule: change_samples within in a row.
+  m.supersede();
+  feed(m, chain, rng, m.config().change_samples);
+  EXPECT_FALSE(m.superseded());
+  EXPECT_TRUE(m.valid());
 }
 
 TEST(LocalModel, SeedTrainsWithoutScoring) {

@@ -20,6 +20,15 @@
 //   - every spanning tree found is remembered (the `memory` most recent
 //     distinct ones), with the models it uses: a body that returns to a state
 //     seen before is explained at once by a frozen model of that state;
+//   - rival recall (rival_recall = true; our addition, the paper does not
+//     say how fast a remembered model returns): when a model of the
+//     structure mispredicts a sample (beyond its thresholds) that a
+//     remembered frozen model of the same two parts predicts within them,
+//     that one sample tells the two body states apart: the structure model
+//     is superseded (frozen before it learns the sample) and the rival
+//     recalled at once (LocalModel::supersede, recall), where otherwise
+//     each needs change_samples samples in a row. A flipped tag is beyond
+//     the thresholds of both and switches nothing;
 //   - once a structure has been found, after `patience` samples in a row
 //     without a valid spanning tree (the paper's |D_test| = 15; with
 //     patience_from_first_failure, our reading, the samples count from the
@@ -66,6 +75,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "myoctl/bodyscheme/local_model.h"
@@ -91,6 +101,8 @@ struct BodySchemeConfig {
   bool patience_from_first_failure = true;  // patience counts from the first sample of the failing
                                             // run that made the structure invalid; false: from the
                                             // sample in which it turned invalid
+  bool rival_recall = true;          // a remembered model that predicts a sample the structure's model
+                                     // of the same parts mispredicts replaces it at once (above)
   int max_models = 4096;             // the pool never holds more (>= 1)
   bool start_empty = false;          // false: sample every pair and subset at construction
   LocalModelConfig local;
@@ -106,6 +118,7 @@ struct ObserveReport {
   bool tree_found = false;     // a valid spanning tree exists after the sample
   int layer = -1;              // its highest complexity (-1 without a tree)
   int models_sampled = 0;      // new local models sampled after this sample
+  int models_recalled = 0;     // remembered models that replaced a structure model (rival recall)
   int models_dropped = 0;
 };
 
@@ -191,6 +204,10 @@ class BodyScheme {
     int within_run = 0;
   };
   void sample_all();
+  // Rival recall, before the models learn the sample: the structure models
+  // to supersede, each with the pool index of the rival to recall.
+  std::vector<std::pair<std::size_t, std::size_t>> find_rivals(const VectorRef& a,
+                                                               const std::vector<std::optional<Pose>>& observed) const;
   int sample_across_components();
   bool remembered(int id) const;
   // Puts `tree` (sorted model ids) first in the memory, dropping the oldest beyond `memory`.

@@ -45,6 +45,11 @@
 // predicted within the thresholds (the same evidence, mirrored, that noticed
 // the change; min_test applies to a model never yet valid): its older test
 // errors, from the other body state, are then dropped from the window.
+// Between two models of the same parts one sample can decide (BodyScheme's
+// rival recall): supersede() marks a model that mispredicted a sample its
+// rival predicted as no longer describing the body (invalid, so frozen,
+// until recalled), recall() makes the frozen rival valid again on that one
+// sample.
 //
 // Cost: add() refits two GPs of at most train_window points, O(W³) and
 // allocating; seed() with leave-one-out scoring fits once per pass (at most
@@ -53,7 +58,7 @@
 // predict() is O(W |A|) and allocates its result.
 //
 // Archive (save/load, core/archive.h): the settings, the training and test
-// windows and the counters; the GPs are refitted from the training window on
+// windows, the counters and the recall flags; the GPs are refitted from the training window on
 // load (the fit is a function of the window, so the loaded model predicts
 // and learns bit for bit as the saved one). Load checks every entry (window
 // sizes, sorted distinct actions, proper rotations, errors >= 0) and raises
@@ -164,6 +169,20 @@ class LocalModel {
   // The error of the prediction at a against an observed z, without
   // learning.
   TransformError error(const VectorRef& a, const Pose& z) const;
+  // The same with the outlier gate, as add() would score it (StateError
+  // before the first sample).
+  SampleError score(const VectorRef& a, const Pose& z) const;
+
+  // Rival recall (see the top of this file). supersede(): an established
+  // model is invalid from now on (the next add() records its sample and
+  // leaves it frozen) until it is recalled, by either rule. recall(): a
+  // frozen (established, invalid) model whose last scored sample is within
+  // the thresholds is valid again on that sample alone; its older test
+  // errors are dropped. Both throw StateError when their condition does
+  // not hold.
+  void supersede();
+  void recall();
+  bool superseded() const { return superseded_; }
 
   // Archive of type "LocalModel" (see the top of this file).
   void save(const std::string& path) const;
@@ -183,8 +202,7 @@ class LocalModel {
   Vector select(const VectorRef& a) const;
   void check_actions(const VectorRef& a) const;
   void push_training(const VectorRef& a, const Pose& z);
-  // The error of the prediction of (a, z) and the outlier gate.
-  SampleError score(const VectorRef& a, const Pose& z) const;
+  // The error of a prediction against z and the outlier gate.
   SampleError score_prediction(const Pose& predicted, const Pose& z) const;
   // seed(): scores[k] for each kept sample k (keep[k], at least 2 of them,
   // the model fitted to them), predicted by the fit to the other kept ones.
@@ -205,6 +223,8 @@ class LocalModel {
   std::deque<Sample> train_;
   std::deque<SampleError> test_;
   bool established_ = false;
+  bool superseded_ = false;      // invalid until recalled (supersede())
+  bool rival_recalled_ = false;  // recalled on one sample (recall()): valid on a window of one
   int seed_scores_ = 0;  // samples scored leave-one-out by seed()
   long long n_scored_ = 0;
   Eigen::Matrix<double, 12, 1> mean_ = Eigen::Matrix<double, 12, 1>::Zero();  // window mean

@@ -41,6 +41,7 @@ EXPERIMENT = Experiment(
     summary=summary,
     headline_metric="recovery_after_failure",
     table_metrics=("failures_noticed", "recovery_after_repair", "recovery_after_failure_again", "full_recovery",
+                   "switches_while_healthy",
                    "visibility", "samples_to_beat_noise", "control_over_noise"),
     claims=CLAIMS,
 )

@@ -71,6 +71,10 @@ class LearnerConfig(Config):
                   "invalid (the body was without a valid structure from then; our reading of the paper's "
                   "'|D_test| steps without a valid spanning tree'); false: from the sample in which the "
                   "structure turned invalid")
+    rival_recall: bool = setting(
+        True, doc="a remembered frozen model that predicts a sample within the thresholds which the structure's "
+                  "model of the same two parts mispredicts replaces it at once (our addition: the paper does not "
+                  "say how fast a remembered model returns); false: each needs change_samples samples in a row")
     trial_samples: int = setting(60, unit="samples", range="[1, 100000]",
                                  doc="samples a newly sampled model may learn without being valid before it is "
                                      "dropped")

@@ -169,6 +169,7 @@ def scheme_config(cfg: BodySchemeExperimentConfig, n_parts: int, n_actions: int,
     c.complexity_penalty, c.patience, c.start_empty = lc.complexity_penalty, lc.patience, start_empty
     c.score_seed_window = lc.score_seed_window
     c.patience_from_first_failure = lc.patience_from_first_failure
+    c.rival_recall = lc.rival_recall
     c.trial_samples = lc.trial_samples
     loc = c.local
     loc.sigma_translation = lc.threshold_scale * noise["sigma_translation_m"]
@@ -305,7 +306,7 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
     scale = 3.0 * cfg.learner.threshold_scale
     theta_t, theta_r = scale * noise["ee_sigma_translation_m"], scale * noise["ee_sigma_rotation_rad"]
 
-    errors_t, errors_r, within, scored, last_link, valid, sampled, update_s = [], [], [], [], [], [], [], []
+    errors_t, errors_r, within, scored, last_link, valid, sampled, recalled, update_s = [], [], [], [], [], [], [], [], []
     in_use = []  # the structure's model ids after each sample
     events = list(sc.event_times)
     blocked_at: dict = {}
@@ -331,6 +332,7 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
         valid.append(scheme.structure_valid)
         in_use.append(sorted(e.model for e in structure))
         sampled.append(report.models_sampled)
+        recalled.append(report.models_recalled)
 
     recovery, recovered, detection = [], [], []
     bounds = events + [sc.samples]
@@ -356,6 +358,9 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
         "visibility": robot.visibility,
         "rejected_collision": robot.rejected["collision"], "rejected_visibility": robot.rejected["visibility"],
         "models_sampled": int(sum(sampled)), "models_at_end": scheme.n_models,
+        "models_recalled": int(sum(recalled)),
+        # Structure changes before the first event, while nothing is wrong (a rival recalled by a noisy sample).
+        "switches_while_healthy": sum(in_use[t] != in_use[t - 1] for t in range(1, events[0])),
         "ee_threshold_m": theta_t, "ee_threshold_rad": theta_r,
         "healthy_ee_error_m": float(np.nanmedian(errors_t[: events[0]])) if events[0] > 0 else float("nan"),
     }

@@ -2,8 +2,9 @@
 # Regenerates docs/results/body_scheme (the README's body_scheme table and
 # figures) from the code at HEAD. Seeds 200-219 are held out: the settings
 # were developed on seeds 0-2 and 100. Table I: 20 runs per fault and noise
-# level; Fig. 7: 10 runs per noise level. About 25 min on this project's
-# 2-core machine with 2 workers. Then:
+# level, and without rival recall at the vision noise (the ablation); Fig. 7:
+# 10 runs per noise level. About 40 min on this project's 2-core machine with
+# 2 workers. Then:
 #   myoctl report docs/results --out /tmp/report.html --readme README.md
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +18,11 @@ $M run body_scheme --preset fig7 --seed 200 --out $D/fig7_seed200 --no-progress
 $M run body_scheme --preset fig7_paper_noise --seed 200 --out $D/fig7_paper_noise_seed200 --no-progress
 for p in blocked_joint blocked_joint_paper_noise deformed_limb deformed_limb_paper_noise; do
   $M sweep body_scheme --preset $p --seeds 20 --first-seed 200 $W --out $D/$p
+done
+# The ablation: remembered models recalled only after change_samples samples in a row.
+for p in blocked_joint deformed_limb; do
+  $M sweep body_scheme --preset $p --set learner.rival_recall=false --seeds 20 --first-seed 200 $W \
+    --out $D/${p}_no_rival_recall
 done
 for p in fig7 fig7_paper_noise tool tool_paper_noise; do
   $M sweep body_scheme --preset $p --seeds 10 --first-seed 200 $W --out $D/$p

@@ -45,13 +45,15 @@ def _table_claims() -> tuple:
                     f"{fault}_{metric}_{noise}",
                     f"Table I, {_FAULT_NAMES[fault]}: recovery {label} ({_NOISE[noise]})",
                     f"{mean:.2f} ± {sd:.2f} samples", metric, "<=", mean + 2 * sd,
-                    where={"scenario.kind": "failure", "scenario.fault": fault, "vision.noise": noise},
+                    where={"scenario.kind": "failure", "scenario.fault": fault, "vision.noise": noise,
+                           "learner.rival_recall": True},
                     protocol=_RECOVERY_NOTE, unit="samples"))
         for noise in NOISE_LEVELS:
             out.append(Claim(f"{fault}_full_recovery_{noise}",
                              f"Table I, {_FAULT_NAMES[fault]}: full recovery in every run ({_NOISE[noise]})",
                              "20 of 20 runs", "full_recovery", ">=", 1.0,
-                             where={"scenario.kind": "failure", "scenario.fault": fault, "vision.noise": noise},
+                             where={"scenario.kind": "failure", "scenario.fault": fault, "vision.noise": noise,
+                           "learner.rival_recall": True},
                              protocol="mean over the runs of 1 (all three recoveries happened) or 0"))
     return tuple(out)
 

@@ -8,6 +8,15 @@ Eigen::Matrix3d rotation(const Eigen::Vector3d& axis, double angle) {
   return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
 }
 
+BodySchemeConfig scheme_config(const PlanarChain& chain) {
+  BodySchemeConfig c;
+  c.n_parts = chain.n_parts();
+  c.n_actions = chain.n_joints();
+  c.local.sigma_translation = 0.005;
+  c.local.sigma_rotation = 0.03;
+  return c;
+}
+
 void PlanarChain::block(int joint, double angle) {
   blocked.resize(n_joints(), false);
   stuck_at.resize(n_joints(), 0.0);

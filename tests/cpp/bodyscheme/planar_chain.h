@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "myoctl/bodyscheme/body_scheme.h"
 #include "myoctl/bodyscheme/rigid_transform.h"
 #include "myoctl/core/rng.h"
 
@@ -33,6 +34,10 @@ struct PlanarChain {
   // What a camera reports: noise, missing markers, flips (uses rng).
   std::vector<std::optional<Pose>> observe(const Vector& q, Rng& rng) const;
 };
+
+// A body scheme of the chain's parts and joints, its thresholds set for the
+// noise the tests' chains have (2 mm and 0.01 rad per marker and axis).
+BodySchemeConfig scheme_config(const PlanarChain& chain);
 
 // Rotation by angle about a unit axis.
 Eigen::Matrix3d rotation(const Eigen::Vector3d& axis, double angle);

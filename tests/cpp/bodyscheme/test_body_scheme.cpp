@@ -13,15 +13,6 @@
 namespace myoctl::bodyscheme {
 namespace {
 
-BodySchemeConfig config_for(const testing::PlanarChain& chain) {
-  BodySchemeConfig c;
-  c.n_parts = chain.n_parts();
-  c.n_actions = chain.n_joints();
-  c.local.sigma_translation = 0.005;
-  c.local.sigma_rotation = 0.03;
-  return c;
-}
-
 testing::PlanarChain noisy_chain(int links) {
   testing::PlanarChain chain;
   chain.lengths = std::vector<double>(links, 0.2);
@@ -37,6 +28,12 @@ void babble(BodyScheme& scheme, const testing::PlanarChain& chain, Rng& rng, int
   }
 }
 
+// `scheme` learns the chain from 60 samples; then its end joint is blocked at 0.4 rad.
+void learn_then_block_the_end_joint(BodyScheme& scheme, testing::PlanarChain& chain, Rng& rng) {
+  babble(scheme, chain, rng, 60);
+  chain.block(1, 0.4);
+}
+
 // The structure as (from, to, actions) triples, sorted.
 std::vector<std::tuple<int, int, std::vector<int>>> links(const BodyScheme& scheme) {
   std::vector<std::tuple<int, int, std::vector<int>>> out;
@@ -49,7 +46,7 @@ const std::vector<std::tuple<int, int, std::vector<int>>> kChain3{{0, 1, {0}}, {
 
 TEST(BodyScheme, LearnsTheKinematicChainFromScratch) {
   const auto chain = noisy_chain(3);
-  BodyScheme scheme(config_for(chain));
+  BodyScheme scheme(testing::scheme_config(chain));
   EXPECT_EQ(scheme.n_models(), 6 * 4);  // 6 pairs × (no action + 3 single actions)
   Rng rng(7);
   babble(scheme, chain, rng, 60);
@@ -61,7 +58,7 @@ TEST(BodyScheme, LearnsTheChainWithMissingAndFlippedMarkers) {
   auto chain = noisy_chain(3);
   chain.missing = 0.15;
   chain.flipped = 0.05;
-  BodyScheme scheme(config_for(chain));
+  BodyScheme scheme(testing::scheme_config(chain));
   Rng rng(8);
   babble(scheme, chain, rng, 120);
   ASSERT_TRUE(scheme.has_structure());
@@ -70,7 +67,7 @@ TEST(BodyScheme, LearnsTheChainWithMissingAndFlippedMarkers) {
 
 TEST(BodyScheme, PredictsThroughTheTreeAndReachesATarget) {
   const auto chain = noisy_chain(2);
-  BodyScheme scheme(config_for(chain));
+  BodyScheme scheme(testing::scheme_config(chain));
   Rng rng(9);
   babble(scheme, chain, rng, 80);
   ASSERT_TRUE(scheme.structure_valid());
@@ -110,7 +107,7 @@ TEST(BodyScheme, PredictsThroughTheTreeAndReachesATarget) {
 TEST(BodyScheme, IsDeterministic) {
   auto chain = noisy_chain(2);
   chain.missing = 0.1;
-  BodyScheme a(config_for(chain)), b(config_for(chain));
+  BodyScheme a(testing::scheme_config(chain)), b(testing::scheme_config(chain));
   Rng ra(11), rb(11);
   babble(a, chain, ra, 50);
   babble(b, chain, rb, 50);
@@ -121,7 +118,7 @@ TEST(BodyScheme, IsDeterministic) {
 
 TEST(BodyScheme, DetectsABlockedJointRecoversAndReturnsAfterTheRepair) {
   auto chain = noisy_chain(2);
-  const BodySchemeConfig c = config_for(chain);
+  const BodySchemeConfig c = testing::scheme_config(chain);
   BodyScheme scheme(c);
   Rng rng(12);
   babble(scheme, chain, rng, 60);
@@ -167,12 +164,11 @@ struct Returns {
 };
 Returns returns_to_remembered_states(bool rival_recall) {
   auto chain = noisy_chain(2);
-  BodySchemeConfig c = config_for(chain);
+  BodySchemeConfig c = testing::scheme_config(chain);
   c.rival_recall = rival_recall;
   BodyScheme scheme(c);
   Rng rng(12);
-  babble(scheme, chain, rng, 60);
-  chain.block(1, 0.4);
+  learn_then_block_the_end_joint(scheme, chain, rng);
   babble(scheme, chain, rng, 60);
   const auto rigid = std::make_tuple(1, 2, std::vector<int>{});
   const auto moving = std::make_tuple(1, 2, std::vector<int>{1});
@@ -218,10 +214,9 @@ TEST(BodyScheme, RivalRecallReturnsToARememberedStateOnTheFirstSampleThatTellsTh
 
 TEST(BodyScheme, FlippedAndMissingTagsSwitchToNoRival) {
   auto chain = noisy_chain(2);
-  BodyScheme scheme(config_for(chain));
+  BodyScheme scheme(testing::scheme_config(chain));
   Rng rng(12);
-  babble(scheme, chain, rng, 60);
-  chain.block(1, 0.4);
+  learn_then_block_the_end_joint(scheme, chain, rng);
   babble(scheme, chain, rng, 60);
   chain.release(1);
   babble(scheme, chain, rng, 30);
@@ -247,12 +242,11 @@ TEST(BodyScheme, FlippedAndMissingTagsSwitchToNoRival) {
 // the first sampling of new models.
 int samples_to_sampling(bool from_first_failure, int delay, int* detected) {
   auto chain = noisy_chain(2);
-  BodySchemeConfig c = config_for(chain);
+  BodySchemeConfig c = testing::scheme_config(chain);
   c.patience_from_first_failure = from_first_failure;
   BodyScheme scheme(c);
   Rng rng(12);
-  babble(scheme, chain, rng, 60);
-  chain.block(1, 0.4);
+  learn_then_block_the_end_joint(scheme, chain, rng);
   *detected = -1;
   for (int t = 0; t < 60; ++t) {
     // Seen for the first change_samples samples, then unseen for `delay`:
@@ -284,7 +278,7 @@ TEST(BodyScheme, PatienceCountsFromTheFirstSampleOfTheFailingRun) {
 
 TEST(BodyScheme, AnEngineeredStructurePredictsBeforeItIsValid) {
   const auto chain = noisy_chain(2);
-  BodySchemeConfig c = config_for(chain);
+  BodySchemeConfig c = testing::scheme_config(chain);
   c.start_empty = true;
   BodyScheme scheme(c);
   EXPECT_EQ(scheme.n_models(), 0);

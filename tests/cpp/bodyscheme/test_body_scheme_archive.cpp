@@ -43,15 +43,6 @@ testing::PlanarChain noisy_chain() {
   return chain;
 }
 
-BodySchemeConfig config_for(const testing::PlanarChain& chain) {
-  BodySchemeConfig c;
-  c.n_parts = chain.n_parts();
-  c.n_actions = chain.n_joints();
-  c.local.sigma_translation = 0.005;
-  c.local.sigma_rotation = 0.03;
-  return c;
-}
-
 std::string saved_bytes(const BodyScheme& scheme, const std::string& name) {
   const test::ScratchFile file(name);
   scheme.save(file.path());
@@ -77,7 +68,7 @@ void expect_same_reports(const ObserveReport& a, const ObserveReport& b, int t) 
 TEST(BodySchemeArchive, ALoadedSchemeContinuesBitForBitThroughABlockAndItsRepair) {
   auto chain = noisy_chain();
   Rng rng(21);
-  BodyScheme original(config_for(chain));
+  BodyScheme original(testing::scheme_config(chain));
   for (const Sample& s : babble(chain, rng, 60)) original.observe(s.q, s.observed);
   ASSERT_TRUE(original.structure_valid());
   // Saved in the middle of a change: the structure has turned invalid, the
@@ -126,7 +117,7 @@ TEST(BodySchemeArchive, ALoadedSchemeContinuesBitForBitThroughABlockAndItsRepair
 TEST(BodySchemeArchive, ALoadedSchemeContinuesBitForBitFromARivalRecall) {
   auto chain = noisy_chain();
   Rng rng(21);
-  BodyScheme original(config_for(chain));
+  BodyScheme original(testing::scheme_config(chain));
   for (const Sample& s : babble(chain, rng, 60)) original.observe(s.q, s.observed);
   chain.block(1, 0.4);
   for (const Sample& s : babble(chain, rng, 60)) original.observe(s.q, s.observed);

@@ -12,7 +12,7 @@
 #   make fuzz       build fuzz/ with clang + libFuzzer + ASan/UBSan in build-fuzz/,
 #                   seed it with one archive of every class, fuzz for
 #                   FUZZ_SECONDS; fails on any finding
-#   make test-sanitize-core  the GoogleTest suites of core, gp, reservoir and ds
+#   make test-sanitize-core  the GoogleTest suites of core, gp, reservoir, ds and bodyscheme
 #                   against the same ASan + UBSan library (build-fuzz/): the
 #                   part of make test-sanitize that fits in CI
 SHELL := /bin/bash

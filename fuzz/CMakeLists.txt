@@ -47,7 +47,7 @@ target_link_libraries(fuzz_archive_load PRIVATE myoctl_fuzz_models)
 add_executable(fuzz_archive_seeds fuzz_archive_seeds.cpp)
 target_link_libraries(fuzz_archive_seeds PRIVATE myoctl_fuzz_models)
 
-# The GoogleTest suites of the same areas (core, gp, reservoir, ds), linked
+# The GoogleTest suites of the same areas (core, gp, reservoir, ds, bodyscheme), linked
 # against the same instrumented library: the C++ half of `make test-sanitize`
 # that fits in CI (`make test-sanitize-core`; the whole suite, with sim,
 # vision, control and Python, is `make test-sanitize`). Leak checking is on.
@@ -58,6 +58,7 @@ include(${PROJECT_SOURCE_DIR}/tests/cpp/core/tests.cmake)
 include(${PROJECT_SOURCE_DIR}/tests/cpp/gp/tests.cmake)
 include(${PROJECT_SOURCE_DIR}/tests/cpp/reservoir/tests.cmake)
 include(${PROJECT_SOURCE_DIR}/tests/cpp/ds/tests.cmake)
+include(${PROJECT_SOURCE_DIR}/tests/cpp/bodyscheme/tests.cmake)
 list(TRANSFORM MYOCTL_CPP_TESTS PREPEND ${PROJECT_SOURCE_DIR}/tests/)
 add_executable(myoctl_sanitized_core_tests ${MYOCTL_CPP_TESTS}
   ${PROJECT_SOURCE_DIR}/tests/cpp/support/count_allocations.cpp

@@ -8,5 +8,11 @@ list(APPEND MYOCTL_CPP_TESTS
   cpp/bodyscheme/test_spanning_tree.cpp
 )
 
+# The rest defines targets of the main build; fuzz/CMakeLists.txt takes only
+# the source list above (MYOCTL_TEST_SOURCES_ONLY).
+if(MYOCTL_TEST_SOURCES_ONLY)
+  return()
+endif()
+
 # The body-scheme benchmark on a short setting (10 samples at 320x240).
 myoctl_add_quick_benchmark(bodyscheme)

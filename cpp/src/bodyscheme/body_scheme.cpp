@@ -134,9 +134,7 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
   ObserveReport report;
   const long long t = samples_++;
   const auto rivals = find_rivals(a, observed);
-  for (const auto& [in_use, rival] : rivals) {
-    if (!pool_[in_use].model->superseded()) pool_[in_use].model->supersede();
-  }
+  for (const auto& [in_use, rival] : rivals) pool_[in_use].model->supersede();
   for (Entry& e : pool_) {
     const auto& yi = observed[e.model->from()];
     const auto& yj = observed[e.model->to()];
@@ -229,31 +227,35 @@ std::vector<std::pair<std::size_t, std::size_t>> BodyScheme::find_rivals(
     return static_cast<std::size_t>(
         std::find_if(pool_.begin(), pool_.end(), [&](const Entry& e) { return e.id == id; }) - pool_.begin());
   };
-  const auto relative = [](const LocalModel& m, const SampleError& s) {
-    return s.error.translation / m.config().threshold_translation() + s.error.rotation / m.config().threshold_rotation();
-  };
   for (int id : tree_) {
     const std::size_t k = index_of(id);
     const LocalModel& m = *pool_[k].model;
     const auto& yi = observed[m.from()];
     const auto& yj = observed[m.to()];
     if (!yi || !yj || !m.trained() || !m.established()) continue;
+    // The remembered frozen models of the same parts (usually none: then
+    // nothing is predicted here, add() scores the sample once).
+    std::vector<std::size_t> candidates;
+    for (std::size_t r = 0; r < pool_.size(); ++r) {
+      const LocalModel& rival = *pool_[r].model;
+      if (r != k && rival.from() == m.from() && rival.to() == m.to() && rival.trained() && rival.established() &&
+          !rival.valid() && remembered(pool_[r].id)) {
+        candidates.push_back(r);
+      }
+    }
+    if (candidates.empty()) continue;
     const Pose z = relative_transform(*yi, *yj);
     if (m.within_thresholds(m.score(a, z))) continue;
-    // The remembered frozen model of the same parts that predicts the sample best, if any does.
+    // The one that predicts the sample best, if any predicts it within the thresholds.
     std::size_t best = pool_.size();
     double best_error = 0.0;
-    for (std::size_t r = 0; r < pool_.size(); ++r) {
-      const Entry& e = pool_[r];
-      const LocalModel& rival = *e.model;
-      if (r == k || rival.from() != m.from() || rival.to() != m.to() || !rival.trained() || !rival.established() ||
-          rival.valid() || !remembered(e.id)) {
-        continue;
-      }
+    for (const std::size_t r : candidates) {
+      const LocalModel& rival = *pool_[r].model;
       const SampleError s = rival.score(a, z);
-      if (rival.within_thresholds(s) && (best == pool_.size() || relative(rival, s) < best_error)) {
+      const double error = rival.config().relative_error(s.error);
+      if (rival.within_thresholds(s) && (best == pool_.size() || error < best_error)) {
         best = r;
-        best_error = relative(rival, s);
+        best_error = error;
       }
     }
     if (best < pool_.size()) out.emplace_back(k, best);

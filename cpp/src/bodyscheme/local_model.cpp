@@ -346,10 +346,10 @@ bool LocalModel::last_samples_all(int k, bool within) const {
 
 bool LocalModel::valid() const {
   const TestError t = test_error();
-  // An established model has been valid on min_test samples before: after a
-  // recall, the change_samples that recalled it suffice.
-  // Recalled by a rival, the one sample that told the two apart suffices.
   if (superseded_) return false;
+  // An established model has been valid on min_test samples before: after a
+  // recall, the change_samples that recalled it suffice; recalled by a
+  // rival, the one sample that told the two apart.
   const int needed = !established_  ? config_.min_test
                      : rival_recalled_ ? 1
                                        : std::min(config_.min_test, config_.change_samples);
@@ -471,7 +471,7 @@ std::unique_ptr<LocalModel> LocalModel::load_from(const ArchiveReader& r, const 
 
 double LocalModel::cost() const {
   const TestError t = test_error();
-  return t.translation / config_.threshold_translation() + t.rotation / config_.threshold_rotation();
+  return config_.relative_error({t.translation, t.rotation});
 }
 
 }  // namespace myoctl::bodyscheme

@@ -94,6 +94,11 @@ struct LocalModelConfig {
 
   double threshold_translation() const { return 3.0 * sigma_translation; }
   double threshold_rotation() const { return 3.0 * sigma_rotation; }
+  // An error's translational plus rotational part, each relative to its
+  // threshold (a prediction within both thresholds scores below 2).
+  double relative_error(const TransformError& e) const {
+    return e.translation / threshold_translation() + e.rotation / threshold_rotation();
+  }
   // Throws std::invalid_argument naming the first field out of range.
   void validate() const;
   // Under key prefix `prefix` of an open archive; load_from checks each

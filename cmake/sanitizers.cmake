@@ -40,7 +40,7 @@ if(MYOCTL_SANITIZE)
                         "(clang: make fuzz / make test-sanitize-core)")
   endif()
   set(MYOCTL_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
-      -fno-omit-frame-pointer -O1 -g)
+      -fno-omit-frame-pointer -O1 -g1)
   add_compile_options(${MYOCTL_SANITIZE_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 

@@ -21,7 +21,14 @@ void validate(const ReachingModulationConfig& c) {
 
 ReachingModulation::ReachingModulation(const Vector& joint_weight, const Vector& task_weight,
                                        const ReachingModulationConfig& config)
-    : config_(config), joint_weight_(joint_weight), task_weight_(task_weight) {
+    : config_(config),
+      joint_weight_(joint_weight),
+      task_weight_(task_weight),
+      // Sized here, not move-assigned in the body: Eigen's LLT(Index) leaves
+      // its info field unset until compute(), and moving that unset enum is
+      // undefined behaviour (UBSan: "not a valid value for type
+      // 'ComputationInfo'", make test-sanitize).
+      llt_(joint_weight.size()) {
   validate(config_);
   check_at_least("joint_weight size", joint_weight.size(), 1);
   check_at_least("task_weight size", task_weight.size(), 1);
@@ -35,7 +42,6 @@ ReachingModulation::ReachingModulation(const Vector& joint_weight, const Vector&
   weighted_task_.resize(m);
   normal_.resize(n, n);
   weighted_jacobian_.resize(m, n);
-  llt_ = Eigen::LLT<Matrix>(n);
   reset();
 }
 

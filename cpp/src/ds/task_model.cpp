@@ -23,6 +23,12 @@ std::vector<Index> range(Index from, Index count) {
 
 GaussianMixtureRegression TaskModel::make_regression(const GaussianMixture& joint, TaskModelKind kind, Index n_task) {
   check_at_least("n_task", n_task, 1);
+  // Bounded by the mixture's size before any arithmetic on it: 3 * n_task
+  // of a hostile size overflows (UBSan, make test-sanitize).
+  if (n_task > joint.n_dims()) {
+    throw_argument_error("n_task", "must be at most the mixture's " + std::to_string(joint.n_dims()) +
+                                       " dimensions, got " + std::to_string(n_task));
+  }
   const Index expected = kind == TaskModelKind::kVelocity ? 1 + n_task : 3 * n_task;
   if (joint.n_dims() != expected) {
     throw_argument_error("joint", std::string(kind == TaskModelKind::kVelocity ? "a velocity" : "an acceleration") +

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "../support/count_allocations.h"
@@ -86,6 +87,19 @@ TEST(TaskModel, RejectsAMixtureOfTheWrongLayout) {
         << e.what();
   }
   EXPECT_THROW(TaskModel(joint, TaskModelKind::kAcceleration, 2, 0.0), std::invalid_argument);
+  // A task size no mixture can have is rejected by name before any
+  // arithmetic on it (3 * n_task overflowed: UBSan under make test-sanitize).
+  for (const Index huge : {Index{7}, std::numeric_limits<Index>::max()}) {
+    for (const TaskModelKind kind : {TaskModelKind::kVelocity, TaskModelKind::kAcceleration}) {
+      try {
+        TaskModel(joint, kind, huge);
+        FAIL() << huge;
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("n_task: must be at most the mixture's 6 dimensions"), std::string::npos)
+            << e.what();
+      }
+    }
+  }
   const TaskModel model(joint, TaskModelKind::kAcceleration, 2);
   auto ws = model.workspace();
   Vector out(2);

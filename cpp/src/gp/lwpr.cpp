@@ -28,7 +28,7 @@ const bool registered = [] {
             LWPR::kRegistryName, o,
             {"hyperparameters", "init_d", "learning_rate", "penalty", "w_gen", "w_prune", "w_cutoff", "forgetting", "final_forgetting",
              "forgetting_tau", "add_threshold", "init_projections", "max_projections", "max_receptive_fields",
-             "bound"});
+             "bound", "replace_at_bound"});
         LwprConfig c;
         c.n_inputs = n_inputs;
         c.n_outputs = n_outputs;
@@ -46,6 +46,7 @@ const bool registered = [] {
         c.max_projections = r.integer("max_projections", c.max_projections, 0);
         c.max_receptive_fields = r.integer("max_receptive_fields", c.max_receptive_fields, 1);
         c.bound = r.real("bound", c.bound);
+        c.replace_at_bound = r.flag("replace_at_bound", c.replace_at_bound);
         return std::make_unique<LWPR>(c);
       },
       [](const std::string& path) -> std::unique_ptr<OnlineRegressor> { return LWPR::load(path); });
@@ -127,6 +128,7 @@ LWPR::LWPR(const LwprConfig& config) : config_(config) {
   tmp_ = Vector::Zero(n);
   G_ = Matrix::Zero(n, n);
   D_ = Matrix::Zero(n, n);
+  metric_ = Matrix::Zero(n, n);
 }
 
 Index LWPR::max_r() const { return config_.max_projections == 0 ? config_.n_inputs : config_.max_projections; }
@@ -159,6 +161,7 @@ void LWPR::init_field(Field& f, const VectorRef& x, const Matrix* metric) const 
   f.sum_e_cv2 = 0.0;
   f.n_data = 0;
   f.n_reg = std::min(config_.init_projections, max_r());
+  f.last_won = n_updates_;
 }
 
 void LWPR::weigh(const Output& out, const VectorRef& x) {
@@ -251,6 +254,20 @@ void LWPR::remove_field(Output& out, Index k) {
   --out.n_fields;
 }
 
+Index LWPR::slot_for_new_field(const Output& out, Index best) const {
+  if (out.n_fields < config_.max_receptive_fields) return out.n_fields;
+  if (!config_.replace_at_bound) return -1;
+  Index oldest = -1;
+  for (Index k = 0; k < out.n_fields; ++k) {
+    if (k == best) continue;
+    if (oldest < 0 || out.fields[static_cast<std::size_t>(k)].last_won <
+                          out.fields[static_cast<std::size_t>(oldest)].last_won) {
+      oldest = k;
+    }
+  }
+  return oldest;
+}
+
 void LWPR::update(const VectorRef& x, const VectorRef& y) {
   check_x(x);
   check_size("y", y.size(), config_.n_outputs);
@@ -282,14 +299,18 @@ void LWPR::update(const VectorRef& x, const VectorRef& y) {
       field_update(f, x, yo, w, e_cv);
       if (config_.learning_rate > 0.0 && f.n_data >= 2 * config_.n_inputs + 10) metric_step(f, x, w, e_cv * e_cv);
     }
+    if (best >= 0 && w_[best] > config_.w_cutoff) out.fields[static_cast<std::size_t>(best)].last_won = n_updates_;
     const bool covered = best >= 0 && w_[best] >= config_.w_gen;
-    if (!covered && out.n_fields < config_.max_receptive_fields) {
-      Field& f = out.fields[static_cast<std::size_t>(out.n_fields)];
-      const Matrix* metric = best >= 0 ? &out.fields[static_cast<std::size_t>(best)].M : nullptr;
-      init_field(f, x, metric);
+    const Index slot = covered ? -1 : slot_for_new_field(out, best);
+    if (slot >= 0) {
+      // Copied first: at the bound the slot is a live RF's.
+      if (best >= 0) metric_ = out.fields[static_cast<std::size_t>(best)].M;
+      Field& f = out.fields[static_cast<std::size_t>(slot)];
+      init_field(f, x, best >= 0 ? &metric_ : nullptr);
       field_update(f, x, yo, 1.0, 0.0);
-      ++out.n_fields;
+      if (slot == out.n_fields) ++out.n_fields;
     }
+    // Uncovered, w_[second] < w_gen < w_prune: a replaced slot is never looked at here.
     if (second >= 0 && w_[second] > config_.w_prune) {
       const Field& a = out.fields[static_cast<std::size_t>(best)];
       const Field& b = out.fields[static_cast<std::size_t>(second)];
@@ -389,6 +410,7 @@ void LWPR::save(const std::string& path) const {
   w.put("max_projections", static_cast<std::int64_t>(c.max_projections));
   w.put("max_receptive_fields", static_cast<std::int64_t>(c.max_receptive_fields));
   w.put("bound", c.bound);
+  w.put("replace_at_bound", static_cast<std::int64_t>(c.replace_at_bound ? 1 : 0));
   w.put("n_updates", n_updates_);
   for (Index o = 0; o < c.n_outputs; ++o) {
     const Output& out = outputs_[static_cast<std::size_t>(o)];
@@ -416,6 +438,7 @@ void LWPR::save(const std::string& path) const {
       w.put(field_key(o, k, "y_max"), f.y_max);
       w.put(field_key(o, k, "n_data"), f.n_data);
       w.put(field_key(o, k, "n_reg"), static_cast<std::int64_t>(f.n_reg));
+      w.put(field_key(o, k, "last_won"), f.last_won);
     }
   }
   w.save(path);
@@ -441,6 +464,7 @@ std::unique_ptr<LWPR> LWPR::load(const std::string& path) {
   c.max_projections = r.get_int("max_projections", 0, c.n_inputs);
   c.max_receptive_fields = r.get_int("max_receptive_fields", 1, kMaxDim);
   c.bound = r.get_double("bound", 0.0, kMaxFinite);
+  c.replace_at_bound = r.get_int("replace_at_bound", 0, 1) == 1;
   try {
     validate(c);
   } catch (const std::invalid_argument& e) {
@@ -483,6 +507,7 @@ std::unique_ptr<LWPR> LWPR::load(const std::string& path) {
       f.y_max = r.get_double(field_key(o, k, "y_max"), f.y_min, kMaxFinite);
       f.n_data = r.get_int(field_key(o, k, "n_data"), 1, std::numeric_limits<std::int64_t>::max());
       f.n_reg = r.get_int(field_key(o, k, "n_reg"), 1, R);
+      f.last_won = r.get_int(field_key(o, k, "last_won"), 0, m->n_updates_);
     }
   }
   return m;

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "../support/file_bytes.h"
 #include "../support/scratch_path.h"
@@ -170,11 +173,52 @@ TEST(LWPR, FieldsAreBoundedAndPrunedAndPredictionsStayInRange) {
   EXPECT_EQ(q.n_receptive_fields(0), 1);
 }
 
+// Three fields at 0, 3 and 6 (the bound), the one at 3 least recently the
+// most activated; then a sample at 30, far from every field.
+std::vector<double> centres_after_a_new_region(LWPR& m) {
+  for (int pass = 0; pass < 3; ++pass) {
+    for (const double x : {0.0, 3.0, 6.0}) m.update(v1(x), v1(1.0 + x / 3.0));
+  }
+  m.update(v1(0.0), v1(1.0));
+  m.update(v1(6.0), v1(3.0));
+  m.update(v1(30.0), v1(4.0));
+  std::vector<double> c;
+  for (Index k = 0; k < m.n_receptive_fields(0); ++k) c.push_back(m.center(0, k)[0]);
+  std::sort(c.begin(), c.end());
+  return c;
+}
+
+TEST(LWPR, AtTheBoundANewRegionReplacesTheFieldLeastRecentlyTheMostActivated) {
+  LwprConfig c = by_hand();
+  c.max_receptive_fields = 3;
+  LWPR m(c);
+  EXPECT_EQ(centres_after_a_new_region(m), (std::vector<double>{0.0, 6.0, 30.0}));
+  Vector mean(1);
+  for (const auto& [x, y] : {std::pair{0.0, 1.0}, std::pair{6.0, 3.0}, std::pair{30.0, 4.0}}) {
+    m.predict_mean_into(v1(x), mean);
+    EXPECT_NEAR(mean[0], y, 1e-9) << x;
+  }
+  // Without replacement the bound keeps the old fields, and the new region,
+  // which none reaches, is predicted by the targets' running mean however
+  // often it is learned.
+  c.replace_at_bound = false;
+  LWPR keep(c);
+  EXPECT_EQ(centres_after_a_new_region(keep), (std::vector<double>{0.0, 3.0, 6.0}));
+  for (int i = 0; i < 20; ++i) keep.update(v1(30.0), v1(4.0));
+  keep.predict_mean_into(v1(30.0), mean);
+  EXPECT_LT(mean[0], 3.5);
+  // The registry's option.
+  auto r = make_regressor("lwpr", 1, 1, {{"hyperparameters", std::string("given")}, {"replace_at_bound", false},
+                                         {"max_receptive_fields", std::int64_t{3}}});
+  EXPECT_FALSE(static_cast<const LWPR&>(*r).config().replace_at_bound);
+}
+
 TEST(LWPR, SaveLoadRoundTripsExactly) {
   LwprConfig c;
   c.n_inputs = 2;
   c.n_outputs = 2;
   c.init_d = 3.0;
+  c.max_receptive_fields = 8;  // the bound is reached: the loaded model replaces the same fields
   LWPR m(c);
   Rng rng(6);
   for (int i = 0; i < 300; ++i) {

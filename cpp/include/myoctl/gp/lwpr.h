@@ -32,8 +32,15 @@
 // Structure: a sample that activates no RF above w_gen creates one at x (its
 // metric copied from the most activated RF, else sqrt(init_d) I); when two
 // RFs are both above w_prune, the one with the larger error is removed. At
-// most max_receptive_fields per output: at the bound no RF is created (the
-// existing ones learn the sample), so memory and time per call are bounded.
+// most max_receptive_fields per output, so memory and time per call are
+// bounded. At the bound (ours: the paper's LWPR grows without one), such a
+// sample re-initialises at x the RF that has gone longest without being the
+// most activated RF of a sample (`replace_at_bound`, on by default). Without
+// it (the earlier behaviour) no RF is created at the bound and a stream that
+// moves on to inputs no RF covers is predicted by the targets' mean from
+// then on: on the simulated rhythmic inverse-dynamics stream at init_d = 1
+// the 300 RFs were used up after 2,600 of 13,622 samples and the nMSE went
+// from 0.03 to about 1.
 //
 // Distance metric adaptation: M_k descends the leave-one-out cost through the
 // new sample's weight (the first-order term of the paper's Eq. 28-30; its
@@ -88,6 +95,8 @@ struct LwprConfig {
   Index max_projections = 0;          // in [1, n]; 0 = n
   Index max_receptive_fields = 200;   // per output, >= 1
   double bound = 1.0;                 // >= 0: an RF predicts within its targets' range +- bound * range
+  bool replace_at_bound = true;       // at max_receptive_fields, an uncovered sample replaces the RF
+                                      // least recently the most activated (false: it creates none)
 };
 
 // Throws std::invalid_argument naming the first field out of range.
@@ -121,7 +130,7 @@ class LWPR final : public OnlineRegressor {
 
   static constexpr const char* kRegistryName = "lwpr";
   static constexpr const char* kArchiveType = "LWPR";
-  static constexpr std::uint32_t kArchiveVersion = 1;
+  static constexpr std::uint32_t kArchiveVersion = 2;  // 2: replace_at_bound, last_won
 
  private:
   // One receptive field; its storage is allocated once (max R columns).
@@ -134,6 +143,7 @@ class LWPR final : public OnlineRegressor {
     double y_min = 0.0, y_max = 0.0;
     std::int64_t n_data = 0;
     Index n_reg = 0;
+    std::int64_t last_won = 0;      // the last update (n_updates_) at which it was the most activated RF
   };
   struct Output {
     std::vector<Field> fields;      // max_receptive_fields slots
@@ -153,6 +163,9 @@ class LWPR final : public OnlineRegressor {
   void metric_step(Field& f, const VectorRef& x, double w, double e_cv2);
   static double field_mse(const Field& f) { return f.W > 0.0 ? f.sum_e_cv2 / f.W : 0.0; }
   void remove_field(Output& out, Index k);
+  // The slot an uncovered sample gets: the next free one, else (replace_at_bound) the live RF other
+  // than `best` least recently the most activated; -1: none.
+  Index slot_for_new_field(const Output& out, Index best) const;
   double blend(Index o, const VectorRef& x, double* variance);
   Index max_r() const;
 
@@ -162,6 +175,7 @@ class LWPR final : public OnlineRegressor {
   // Working buffers (sized at construction).
   Vector w_, z_, zr_, tmp_;
   Matrix G_, D_;
+  Matrix metric_;  // a new RF's metric, copied before its slot is re-initialised
 };
 
 }  // namespace myoctl::gp

@@ -185,9 +185,15 @@ TEST(IncrementalGPBackground, ASwapInAPacedLoopNeitherWaitsNorTouchesTheHeap) {
     const myoctl::test::HeapCalls heap = myoctl::test::count_heap_calls([&] { g.update(x, y); });
     if (was_pending && !g.refactor_pending()) {
       ++swaps;
-      EXPECT_EQ(heap.allocations, 0) << "update " << t;
-      EXPECT_EQ(heap.frees, 0) << "update " << t;
-      waited += g.refactor_wait_seconds() > wait_before;
+      const bool this_waited = g.refactor_wait_seconds() > wait_before;
+      waited += this_waited;
+      // A swap that had to wait for a late worker also takes its result
+      // (the future's shared state may be freed then): only the swaps on
+      // time are held to no heap calls.
+      if (!this_waited) {
+        EXPECT_EQ(heap.allocations, 0) << "update " << t;
+        EXPECT_EQ(heap.frees, 0) << "update " << t;
+      }
     }
     // A 60-point fit takes well under a millisecond, even under a sanitizer.
     std::this_thread::sleep_for(std::chrono::milliseconds(3));

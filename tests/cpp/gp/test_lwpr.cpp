@@ -218,13 +218,14 @@ TEST(LWPR, SaveLoadRoundTripsExactly) {
   c.n_inputs = 2;
   c.n_outputs = 2;
   c.init_d = 3.0;
-  c.max_receptive_fields = 8;  // the bound is reached: the loaded model replaces the same fields
+  c.max_receptive_fields = 3;  // the bound is reached: the loaded model must replace the same fields
   LWPR m(c);
   Rng rng(6);
   for (int i = 0; i < 300; ++i) {
     const Vector x = rng.uniform_vector(2, -1, 1);
     m.update(x, Vector::Constant(2, std::cos(3 * x[0]) + x[1]));
   }
+  ASSERT_EQ(m.n_receptive_fields(0), 3);
   const std::string a = test::scratch_path("lwpr_a.bin");
   const std::string b = test::scratch_path("lwpr_b.bin");
   m.save(a);

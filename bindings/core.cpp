@@ -214,11 +214,13 @@ hyperparameters="warmup"): a provisional model (the learner with the given
 options, e.g. a unit kernel) learns the first samples; a worker thread fits
 the hyperparameters (the GP family: ML-II of an ARD SE kernel; LWPR: the
 initial metric from a grid, by online nMSE) on the first
-warmup_first_samples distinct samples (default 100) and builds the tuned
-learner, which replaces the provisional one warmup_first_lag samples later
-(default 100); then the same on every warmup_stride-th of the first
-warmup_samples x warmup_stride distinct samples (default 400 x 5), swapped
-in warmup_lag samples later (default 500). Distinct: a sample whose x
+warmup_first_samples distinct samples (default 25; LWPR 100) and builds the
+tuned learner, which replaces the provisional one warmup_first_lag samples
+later (default 25; LWPR 100); then again each time the samples double (50,
+100, ... with lags 50, 100, ..., while fewer than warmup_samples); then the
+final fit, on every warmup_stride-th of the first warmup_samples x
+warmup_stride distinct samples (default 800 x 2; LWPR 400 x 5), swapped in
+warmup_lag samples later (default 1500; LWPR 500). Distinct: a sample whose x
 repeats the previous one (a robot at rest) is learned but not kept for the
 fits. Each tuned learner has learned every kept sample; the update of a
 swap waits for the worker if it is not done (wait_seconds). The swaps come
@@ -238,7 +240,7 @@ lock); the worker thread is the object's own.)")
       .def_property_readonly("n_kept", locked<Gil::kKeep>(&Warmup::n_kept),
                              "samples kept for the fits (the warm-up's repeats of x are not)")
       .def_property_readonly("stage", locked<Gil::kKeep>(&Warmup::stage),
-                             "swaps done: 0 (provisional), 1 (the early fit's model), 2 (the final fit's)")
+                             "swaps done: 0 (the provisional model predicts); the final fit's is the last")
       .def_property_readonly("warmup_samples", [](const Warmup& w) { return w.config().warmup_samples; })
       .def_property_readonly("warmup_stride", [](const Warmup& w) { return w.config().stride; })
       .def_property_readonly("warmup_first_samples", [](const Warmup& w) { return w.config().first_samples; })
@@ -246,8 +248,8 @@ lock); the worker thread is the object's own.)")
       .def_property_readonly("warmup_lag", [](const Warmup& w) { return w.config().lag; })
       .def_property_readonly("current", [](const Warmup& w) {
         ObjectLock<Gil::kKeep> lock(w);
-        return w.stage() == 0 ? "provisional" : w.stage() == 1 ? "early fit" : "tuned";
-      }, "the model that predicts now: 'provisional', 'early fit' or 'tuned' (the final fit's)")
+        return w.phase() == Warmup::Phase::kTuned ? "tuned" : w.stage() == 0 ? "provisional" : "early fit";
+      }, "the model that predicts now: 'provisional', 'early fit' (one of the early fits') or 'tuned' (the final fit's)")
       .def_property_readonly("tuned_options", [](const Warmup& w) {
         ObjectLock<Gil::kKeep> lock(w);
         py::dict out;

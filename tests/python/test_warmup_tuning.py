@@ -27,7 +27,7 @@ OPTIONS = {"incremental_gp": dict(max_points=80), "local_gp_set": dict(max_point
 @pytest.mark.parametrize("name", sorted(OPTIONS))
 def test_swaps_at_a_fixed_sample_to_the_model_tuned_up_front(name, tmp_path):
     X, Y = _stream()
-    warm = dict(warmup_samples=50, warmup_stride=2, warmup_lag=50, **OPTIONS[name])
+    warm = dict(warmup_samples=50, warmup_stride=2, warmup_lag=50, warmup_first_samples=0, **OPTIONS[name])
     if name != "lwpr":
         warm["warmup_evaluations"] = 20
     m = myoctl.make_regressor(name, 3, 2, **warm)

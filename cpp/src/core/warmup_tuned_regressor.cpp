@@ -1,5 +1,6 @@
 #include "myoctl/core/warmup_tuned_regressor.h"
 
+#include <algorithm>
 #include <exception>
 #include <utility>
 
@@ -40,8 +41,9 @@ WarmupTunedRegressor::WarmupTunedRegressor(WarmupTunedConfig config, WarmupTuner
   check_at_least(m + ": option 'warmup_lag'", config_.lag, 0);
   check_at_least(m + ": option 'warmup_first_samples'", config_.first_samples, 0);
   check_at_least(m + ": option 'warmup_first_lag'", config_.first_lag, 0);
-  if (config_.warmup_samples > kMaxKept / config_.stride || config_.lag > kMaxKept) {
-    throw_argument_error(m + ": options 'warmup_samples' x 'warmup_stride' + 'warmup_lag'", "too many samples to keep");
+  if (config_.warmup_samples > kMaxKept / config_.stride || config_.lag > kMaxKept || config_.first_lag > kMaxKept) {
+    throw_argument_error(m + ": options 'warmup_samples' x 'warmup_stride' + 'warmup_lag' (or 'warmup_first_lag')",
+                         "too many samples to keep");
   }
   if (!tuner_) throw_argument_error("tuner", "must be callable");
   model_ = make_regressor(m, config_.n_inputs, config_.n_outputs, as_given(config_.given));
@@ -49,8 +51,11 @@ WarmupTunedRegressor::WarmupTunedRegressor(WarmupTunedConfig config, WarmupTuner
   kept_X_.resize(final_trigger() + config_.lag, config_.n_inputs);
   kept_Y_.resize(final_trigger() + config_.lag, config_.n_outputs);
   last_x_.resize(config_.n_inputs);
-  // No early fit when it would not come before the final one.
-  first_done_ = config_.first_samples == 0 || config_.first_samples >= final_trigger();
+  // An early fit fits fewer points than the final one.
+  if (config_.first_samples > 0 && config_.first_samples < config_.warmup_samples) {
+    next_early_ = config_.first_samples;
+    next_early_lag_ = config_.first_lag;
+  }
 }
 
 WarmupTunedRegressor::~WarmupTunedRegressor() { stop_worker(); }
@@ -81,13 +86,14 @@ void WarmupTunedRegressor::update(const VectorRef& x, const VectorRef& y) {
   }
   ++n_updates_;
   if (swap_at_ >= 0) return;  // a worker is in flight
-  if (!first_done_ && n_kept_ >= config_.first_samples) {
-    first_done_ = true;
-    start_worker(config_.first_samples, 1, config_.first_lag);
-  } else if (phase_ == Phase::kWarmingUp && n_kept_ >= final_trigger()) {
-    first_done_ = true;
+  if (phase_ == Phase::kWarmingUp && n_kept_ >= final_trigger()) {
+    next_early_ = 0;  // the final fit supersedes any early one not started
     phase_ = Phase::kTuning;
     start_worker(config_.warmup_samples, config_.stride, config_.lag);
+  } else if (next_early_ > 0 && n_kept_ >= next_early_) {
+    start_worker(next_early_, 1, next_early_lag_);
+    next_early_ = 2 * next_early_ < config_.warmup_samples ? 2 * next_early_ : 0;  // < W <= 2^32: no overflow
+    next_early_lag_ = std::min(2 * next_early_lag_, kMaxKept);
   }
 }
 
@@ -163,18 +169,19 @@ void WarmupTunedRegressor::swap_in_tuned() {
   wait_seconds_ += timer.seconds();
   tuning_seconds_ += result_.seconds;
   swap_at_ = -1;
-  const bool final = phase_ == Phase::kTuning;  // the early fit swaps while still warming up
-  if (result_.model) {
+  const bool final = phase_ == Phase::kTuning;  // an early fit swaps while still warming up
+  const bool tuned = result_.model != nullptr;
+  if (tuned) {
     model_ = std::move(result_.model);
     current_ = model_.get();
     tuned_options_ = std::move(result_.options);
-    stage_ = final ? 2 : 1;
+    ++stage_;
   } else {
     tuning_error_ = std::move(result_.error);
   }
   result_ = WorkerResult{};
   if (final) {
-    phase_ = stage_ == 2 ? Phase::kTuned : Phase::kFailed;
+    phase_ = tuned ? Phase::kTuned : Phase::kFailed;
     kept_X_.resize(0, config_.n_inputs);  // nothing more is kept
     kept_Y_.resize(0, config_.n_outputs);
   }

@@ -132,6 +132,13 @@ std::unique_ptr<OnlineRegressor> warmup_if_asked(const std::string& model, Index
   c.n_outputs = n_outputs;
   c.given = rest;
   c.replaced = tuned;
+  if (family == TunedFamily::kLwpr) {  // a fit of LWPR's metric costs O(W) (WarmupTunedConfig has the GP family's)
+    c.first_samples = 100;
+    c.first_lag = 100;
+    c.warmup_samples = 400;
+    c.stride = 5;
+    c.lag = 500;
+  }
   c.warmup_samples = r.integer("warmup_samples", c.warmup_samples, 1);
   c.stride = r.integer("warmup_stride", c.stride, 1);
   c.lag = r.integer("warmup_lag", c.lag, 0);

@@ -104,7 +104,7 @@ TEST(WarmupTuning, SwapsAtAFixedSampleToTheModelTunedUpFrontFedTheSameSamples) {
   // 50 samples fitted, every second of the first 100; the swap 60 samples later.
   const RegressorOptions o{{"max_points", std::int64_t{120}}, {"warmup_samples", std::int64_t{50}},
                            {"warmup_stride", std::int64_t{2}}, {"warmup_lag", std::int64_t{60}},
-                           {"warmup_evaluations", std::int64_t{30}}};
+                           {"warmup_evaluations", std::int64_t{30}}, {"warmup_first_samples", std::int64_t{0}}};
   auto m = make_regressor("incremental_gp", 3, 1, o);
   auto& w = as_warmup(*m);
   // The reference: the provisional model (unit kernel) for samples 0..159, then the tuned one from sample 0.
@@ -136,8 +136,9 @@ TEST(WarmupTuning, SwapsAtAFixedSampleToTheModelTunedUpFrontFedTheSameSamples) {
   EXPECT_EQ(kernel.lengthscales(), Eigen::Map<const Vector>(l.data(), 3));
 }
 
-// A robot at rest for its first 30 samples (x repeated), then moving. The early fit (20 distinct samples, lag
-// 10) and the final one (every 3rd of 60 distinct samples, lag 15): each swap gives the model fitted on exactly
+// A robot at rest for its first 30 samples (x repeated), then moving. The early fit (10 distinct samples, lag
+// 10; no second one: 20 is not fewer than the final fit's 20) and the final one (every 3rd of 60 distinct
+// samples, lag 15): each swap gives the model fitted on exactly
 // those samples and fed every kept sample (the repeats are skipped until the final fit starts).
 TEST(WarmupTuning, TwoFitsSkipRepeatsAndEachSwapGivesTheModelTunedOnItsSamples) {
   Stream s = make_stream(160, 9);
@@ -147,13 +148,13 @@ TEST(WarmupTuning, TwoFitsSkipRepeatsAndEachSwapGivesTheModelTunedOnItsSamples) 
   }
   const RegressorOption given = std::string("given");
   const RegressorOptions learner{{"max_points", std::int64_t{200}}};
-  RegressorOptions o = with(learner, {{"warmup_first_samples", std::int64_t{20}}, {"warmup_first_lag", std::int64_t{10}},
+  RegressorOptions o = with(learner, {{"warmup_first_samples", std::int64_t{10}}, {"warmup_first_lag", std::int64_t{10}},
                                       {"warmup_samples", std::int64_t{20}}, {"warmup_stride", std::int64_t{3}},
                                       {"warmup_lag", std::int64_t{15}}, {"warmup_evaluations", std::int64_t{20}}});
   auto m = make_regressor("incremental_gp", 3, 1, o);
   auto& w = as_warmup(*m);
-  // Kept sample k: sample 0, then sample 29 + k. The early fit starts after sample 48 (20 kept) and swaps at
-  // update 59; the final one starts after sample 88 (60 kept) and swaps at update 104.
+  // Kept sample k: sample 0, then sample 29 + k. The early fit starts after sample 38 (10 kept) and swaps at
+  // update 49; the final one starts after sample 88 (60 kept) and swaps at update 104.
   const auto kept = [](Index k) { return k == 0 ? Index{0} : 29 + k; };
   const auto fit_on = [&](Index points, Index stride) {
     Matrix X(points, 3), Y(points, 1);
@@ -168,23 +169,69 @@ TEST(WarmupTuning, TwoFitsSkipRepeatsAndEachSwapGivesTheModelTunedOnItsSamples) 
     return r;
   };
   auto ref0 = make_regressor("incremental_gp", 3, 1, with(learner, {{"hyperparameters", given}}));
-  auto ref1 = fed(fit_on(20, 1), 59);
+  auto ref1 = fed(fit_on(10, 1), 49);
   auto ref2 = fed(fit_on(20, 3), 104);
   Vector a(1), b(1);
   for (Index t = 0; t < s.X.rows(); ++t) {
     const Vector x = s.X.row(t).transpose(), y = s.Y.row(t).transpose();
-    OnlineRegressor& ref = t <= 59 ? *ref0 : t <= 104 ? *ref1 : *ref2;
+    OnlineRegressor& ref = t <= 49 ? *ref0 : t <= 104 ? *ref1 : *ref2;
     m->predict_into(x, a);
     ref.predict_into(x, b);
     ASSERT_EQ(a[0], b[0]) << "sample " << t;
-    EXPECT_EQ(w.stage(), t <= 59 ? 0 : t <= 104 ? 1 : 2) << t;
+    EXPECT_EQ(w.stage(), t <= 49 ? 0 : t <= 104 ? 1 : 2) << t;
     EXPECT_EQ(w.phase(), t <= 88 ? Phase::kWarmingUp : t <= 104 ? Phase::kTuning : Phase::kTuned) << t;
     m->update(x, y);
     ref0->update(x, y);
-    if (t >= 59) ref1->update(x, y);
+    if (t >= 49) ref1->update(x, y);
     if (t >= 104) ref2->update(x, y);
   }
   EXPECT_EQ(w.tuned_options(), fit_on(20, 3));
+}
+
+// The early fits double: 6 samples (lag 4), 12 (lag 8), 24 (lag 16), none at 48 (not fewer than the final
+// fit's 40), then the final fit (every 2nd of 80, lag 10). Each swap gives the model fitted on the first
+// samples of its fit and fed every sample before it; the stages count the swaps.
+TEST(WarmupTuning, EarlyFitsDoubleUntilTheFinalFitAndEachSwapsInItsOwnModel) {
+  const Stream s = make_stream(140, 13);
+  const RegressorOptions learner{{"max_points", std::int64_t{200}}};
+  auto m = make_regressor("incremental_gp", 3, 1,
+                          with(learner, {{"warmup_first_samples", std::int64_t{6}}, {"warmup_first_lag", std::int64_t{4}},
+                                         {"warmup_samples", std::int64_t{40}}, {"warmup_stride", std::int64_t{2}},
+                                         {"warmup_lag", std::int64_t{10}}, {"warmup_evaluations", std::int64_t{15}}}));
+  auto& w = as_warmup(*m);
+  const auto fit_on = [&](Index points, Index stride) {
+    Matrix X(points, 3), Y(points, 1);
+    for (Index i = 0; i < points; ++i) X.row(i) = s.X.row(i * stride), Y.row(i) = s.Y.row(i * stride);
+    return fit_se_kernel_options(X, Y, {15, 0.3});
+  };
+  // A fit starts after the update that keeps its last sample (6, 12, 24, 80 samples: updates 5, 11, 23, 79)
+  // and swaps in at the update a lag later, before it learns: 10, 20, 40 (the 24-sample fit starts after update
+  // 23 only if the 12-sample one has swapped: it has, at 20), 90; the prediction after a swap is the new model's.
+  struct Swap {
+    Index at;
+    RegressorOptions kernel;
+  };
+  const std::vector<Swap> swaps{{10, fit_on(6, 1)}, {20, fit_on(12, 1)}, {40, fit_on(24, 1)}, {90, fit_on(40, 2)}};
+  std::vector<std::unique_ptr<OnlineRegressor>> refs;
+  refs.push_back(make_regressor("incremental_gp", 3, 1, with(learner, {{"hyperparameters", std::string("given")}})));
+  for (const Swap& sw : swaps) {
+    refs.push_back(make_regressor("incremental_gp", 3, 1,
+                                  with(with(learner, sw.kernel), {{"hyperparameters", std::string("given")}})));
+  }
+  Vector a(1), b(1);
+  for (Index t = 0; t < s.X.rows(); ++t) {
+    const Vector x = s.X.row(t).transpose(), y = s.Y.row(t).transpose();
+    int stage = 0;
+    while (stage < 4 && t > swaps[static_cast<std::size_t>(stage)].at) ++stage;  // a swap is in an update
+    m->predict_into(x, a);
+    refs[static_cast<std::size_t>(stage)]->predict_into(x, b);
+    ASSERT_EQ(a[0], b[0]) << "sample " << t;
+    EXPECT_EQ(w.stage(), stage) << t;
+    EXPECT_EQ(w.phase(), t <= 79 ? Phase::kWarmingUp : t <= 90 ? Phase::kTuning : Phase::kTuned) << t;
+    m->update(x, y);
+    for (auto& r : refs) r->update(x, y);  // every reference is fed every sample (no repeats here)
+  }
+  EXPECT_EQ(w.tuned_options(), swaps.back().kernel);
 }
 
 TEST(WarmupTuning, TheKernelFitIsMlIiWithBoundsScaledByTheData) {
@@ -308,7 +355,8 @@ TEST(WarmupTuning, AFailedTunerKeepsTheProvisionalModelAndSaysWhy) {
 TEST(WarmupTuning, SavesTheTunedModelOnceTunedAndNotBefore) {
   const Stream s = make_stream(120, 7);
   auto m = make_regressor("incremental_gp", 3, 1, {{"warmup_samples", std::int64_t{40}}, {"warmup_stride", std::int64_t{1}}, {"warmup_lag", std::int64_t{10}},
-                                                   {"warmup_evaluations", std::int64_t{10}}});
+                                                   {"warmup_evaluations", std::int64_t{10}},
+                                                   {"warmup_first_samples", std::int64_t{0}}});
   const std::string path = test::scratch_path("warmup_tuned.bin");
   for (Index t = 0; t < 45; ++t) m->update(s.X.row(t).transpose(), s.Y.row(t).transpose());
   try {

@@ -7,9 +7,12 @@
 // 17: a windowed GP with a unit SE kernel reaches 4-11x the nMSE of the same
 // GP with an ML-II kernel on our simulated inverse-dynamics streams). Fitting
 // hyperparameters is an optimisation of O(W³) per evaluation, up to seconds,
-// far beyond one control period, so it runs on a worker thread, in two
-// stages: an early, cheap fit so that the start is not left to the unit
-// hyperparameters, and the final fit on samples spread over a longer start.
+// far beyond one control period, so it runs on a worker thread, in stages:
+// early fits on the first samples, refitted each time their number doubles
+// (a kernel fitted once on few samples is poor for long: issue 17 measured
+// one fit on 100 samples worse than the unit kernel it replaced, 0.27-0.37
+// against 0.14-0.16 nMSE, for the 2,000 samples it predicted), and the final
+// fit on samples spread over a longer start.
 //
 //   the warm-up's samples  every sample is learned by the model predicting
 //                          now (at first the provisional model: the learner
@@ -18,14 +21,19 @@
 //                          sample's bit for bit (a robot at rest: its repeats
 //                          carry nothing to fit; the UR10 recording starts
 //                          with 464 of them);
-//   stage 1                when W1 samples are kept, a worker fits them all
+//   early fits             when W1 samples are kept, a worker fits them all
 //                          and builds the tuned model (the given options plus
 //                          the tuner's), which learns every kept sample, and
 //                          the later ones as they come; L1 updates later it
-//                          replaces the model predicting;
-//   stage 2 (final)        when W x S samples are kept, the same with every
-//                          S-th of them (W fitted) and a lag of L; from then
-//                          on every sample is kept until the swap.
+//                          replaces the model predicting; then the same with
+//                          the first 2 W1 kept samples and a lag of 2 L1,
+//                          4 W1 and 4 L1, ..., for every 2^k W1 < W (an early
+//                          fit fits fewer points than the final one); the
+//                          next fit starts after the swap of the last;
+//   the final fit          when W x S samples are kept (and no early fit is
+//                          in flight), the same with every S-th of them (W
+//                          fitted) and a lag of L; from then on every sample
+//                          is kept until the swap.
 //
 // A swap happens at a fixed update, whatever the timing (the update of the
 // swap waits for the worker if it has not finished: wait_seconds() counts
@@ -33,9 +41,9 @@
 // sample periods, all of the fit when a stream is replayed as fast as
 // possible). So predictions are deterministic, and after the final swap the
 // model is bit for bit the finally tuned model built up front and fed the
-// kept samples. W1 = 0 (or >= W x S) skips stage 1. A tuner that fails (an
-// exception on the worker) leaves the model predicting in place and the
-// stage is dropped: the final stage's failure makes phase() kFailed and
+// kept samples. W1 = 0 (or >= W) means no early fit. A tuner that fails (an
+// exception on the worker) leaves the model predicting in place and the fit
+// is dropped: the final fit's failure makes phase() kFailed and
 // tuning_error() says why; learning goes on.
 //
 // Threading: as every OnlineRegressor, one caller at a time (update and
@@ -74,11 +82,12 @@ struct WarmupTunedConfig {
   Index n_outputs = 0;         // >= 1
   RegressorOptions given;      // the learner's options; a tuned model's are these plus the tuner's
   std::vector<std::string> replaced;  // given options the tuner's replace (e.g. "lengthscale" by "lengthscales")
-  Index first_samples = 100;   // W1 >= 0: kept samples of the early fit (0: none)
-  Index first_lag = 100;       // L1 >= 0: updates from the early fit's start to its swap
-  Index warmup_samples = 400;  // W >= 1: samples the final fit fits
-  Index stride = 5;            // S >= 1: the final fit fits every S-th of the first W x S kept samples
-  Index lag = 500;             // L >= 0: updates from the final fit's start to its swap
+  // The defaults are the GP family's (gp/warmup_tuning.h has LWPR's).
+  Index first_samples = 25;    // W1 >= 0: kept samples of the first early fit (0: none); each next one doubles
+  Index first_lag = 25;        // L1 >= 0: updates from the first early fit's start to its swap; doubles too
+  Index warmup_samples = 800;  // W >= 1: samples the final fit fits
+  Index stride = 2;            // S >= 1: the final fit fits every S-th of the first W x S kept samples
+  Index lag = 1500;            // L >= 0: updates from the final fit's start to its swap
 };
 
 class WarmupTunedRegressor final : public OnlineRegressor {
@@ -112,10 +121,11 @@ class WarmupTunedRegressor final : public OnlineRegressor {
   // The learner's registry name (config.model).
   std::string name() const override { return config_.model; }
 
-  // kWarmingUp until the final fit starts (an early fit may have swapped in
+  // kWarmingUp until the final fit starts (early fits may have swapped in
   // already: stage()), kTuning while it runs, then kTuned or kFailed.
   Phase phase() const { return phase_; }
-  // Swaps done: 0 (provisional), 1 (the early fit's model), 2 (the final).
+  // Swaps done (0: the provisional model predicts); the final fit's is the
+  // last (phase() kTuned).
   int stage() const { return stage_; }
   const WarmupTunedConfig& config() const { return config_; }
   Index n_updates() const { return n_updates_; }
@@ -125,7 +135,7 @@ class WarmupTunedRegressor final : public OnlineRegressor {
   const OnlineRegressor& current() const { return *current_; }
   // The tuner's options of the model predicting now (empty before a swap).
   const RegressorOptions& tuned_options() const { return tuned_options_; }
-  // Wall time of the tuners on the worker, both stages (0 before a swap).
+  // Wall time of the tuners on the worker, every fit swapped (0 before a swap).
   double tuning_seconds() const { return tuning_seconds_; }
   // Time the updates of the swaps waited for the worker.
   double wait_seconds() const { return wait_seconds_; }
@@ -147,7 +157,8 @@ class WarmupTunedRegressor final : public OnlineRegressor {
   OnlineRegressor* current_ = nullptr;
   Phase phase_ = Phase::kWarmingUp;
   int stage_ = 0;
-  bool first_done_ = false;  // the early fit started (or was skipped)
+  Index next_early_ = 0;      // samples of the next early fit (0: none left)
+  Index next_early_lag_ = 0;  // its lag
   Index n_updates_ = 0;
   Index swap_at_ = -1;       // the update of the pending swap (-1: none)
 

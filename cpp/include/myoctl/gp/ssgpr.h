@@ -35,7 +35,10 @@
 namespace myoctl::gp {
 
 struct SSGPRConfig {
-  Index n_features = 200;      // F >= 1 random frequencies (2F features)
+  // F >= 1 random frequencies (2F features). 300: with an ML-II kernel of
+  // short lengthscales (21 standardised inputs of an inverse-dynamics stream)
+  // 200 frequencies drifted to 3x the nMSE of 300 over 13,000 samples (issue 17).
+  Index n_features = 300;
   Index n_outputs = 1;         // M >= 1
   std::uint64_t seed = 0;      // of the frequencies
   double variance_floor = 1e-12;  // >= 0

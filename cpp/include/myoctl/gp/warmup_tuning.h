@@ -3,20 +3,31 @@
 //
 // make_regressor("incremental_gp" | "local_gp_set" | "ssgpr" | "lwpr", ...)
 // tunes the learner on its first samples unless its hyperparameters are
-// given. Registry options (every learner of the four):
+// given (core/warmup_tuned_regressor.h has the schedule). Registry options
+// (every learner of the four; defaults GP family / LWPR):
 //   hyperparameters  "warmup" (default when none of the tuned options below is
 //                    given) or "given" (default when one is: the learner as
 //                    configured, nothing tuned)
-//   warmup_samples   W, int >= 1, default 400: samples the final fit fits
-//   warmup_stride    S, int >= 1, default 5: the final fit fits every S-th
+//   warmup_samples   W, int >= 1, default 800 / 400: samples the final fit fits
+//   warmup_stride    S, int >= 1, default 2 / 5: the final fit fits every S-th
 //                    of the first W x S distinct samples (all of them are
 //                    learned)
-//   warmup_lag       L, int >= 0, default 500: samples from the start of the
-//                    final fit to its swap (the fit runs on a worker thread)
-//   warmup_first_samples  W1, int >= 0, default 100: the early fit's samples
-//                    (all of the first W1 distinct ones; 0: no early fit)
-//   warmup_first_lag L1, int >= 0, default 100: samples from the start of the
-//                    early fit to its swap
+//   warmup_lag       L, int >= 0, default 1500 / 500: samples from the start
+//                    of the final fit to its swap (the fit runs on a worker
+//                    thread: an 800-point kernel fit takes about 10 s on one
+//                    core, 1,200 samples at 120 Hz)
+//   warmup_first_samples  W1, int >= 0, default 25 / 100: the first early
+//                    fit's samples (all of the first W1 distinct ones; 0: no
+//                    early fit); the early fits double (2 W1, 4 W1, ... < W)
+//   warmup_first_lag L1, int >= 0, default 25 / 100: samples from the start
+//                    of the first early fit to its swap; doubles with them
+// The GP family's schedule and SSGPR's 300 frequencies were chosen on
+// tuning seeds 1-3 of the simulated inverse-dynamics streams and on the
+// UR10 stream (issue 17; seeds 100-109 are the held-out results): against
+// the former one early fit on 100 samples and a final fit on every 5th of
+// 2,000, the local GPs' nMSE over the tuned learner's fell on 10 of those 12
+// streams (e.g. 2.22 -> 1.38x); 400 points fitted gave a visibly worse kernel
+// than 800 (0.099 against 0.059 nMSE from the first sample, sim rhythmic).
 // GP family (tuned: the SE kernel "lengthscales", "signal_var", "noise_var";
 // a given "lengthscale(s)"/"signal_var"/"noise_var" with hyperparameters =
 // "warmup" is the fit's start and the provisional model's kernel):

@@ -3,7 +3,8 @@
 same noise, settings tuned for it on seeds 0-9), over held-out seeds, all scored
 against the simulator's exact hand. The learner holds up if sim1_noisy's
 true-position error stays within 1.5x of the noise-free error; the ratio with
-sim1's own settings is reported beside it.
+sim1's own settings is reported beside it, and the ratio to sim1_noisy's own
+settings on a noise-free arm (they babble twice as long as sim1).
 
     PYTHONPATH=build/python MYOCTL_MODELS_DIR=models .venv/bin/python benchmarks/tracking_noise.py [--seeds 5]
 
@@ -30,6 +31,8 @@ CONDITIONS = [
     ("noise_free", "sim1", {}),
     ("noisy_sim1_settings", "sim1", None),  # the noise of sim1_noisy on sim1's settings
     ("noisy_tuned", "sim1_noisy", {}),
+    # sim1_noisy's settings without the noise: what they give a clean arm (they learn longer)
+    ("noise_free_noisy_settings", "sim1_noisy", {"sensing.marker_noise_m": 0.0, "sensing.length_noise_m": 0.0}),
 ]
 
 
@@ -65,15 +68,18 @@ def main(argv=None) -> int:
     clean = rows["noise_free"]["rmse_true_m_mean"]
     ratio = rows["noisy_tuned"]["rmse_true_m_mean"] / clean
     ratio_stock = rows["noisy_sim1_settings"]["rmse_true_m_mean"] / clean
+    ratio_same = rows["noisy_tuned"]["rmse_true_m_mean"] / rows["noise_free_noisy_settings"]["rmse_true_m_mean"]
     doc = {"benchmark": "tracking_noise", "protocol": spec.preset("sim1").evaluation.protocol,
            "tuning_seeds": "0-9 (sim1_noisy's settings)", "conditions": rows,
            "true_error_ratio": ratio, "holds_within_1_5x": bool(ratio <= 1.5),
-           "true_error_ratio_sim1_settings": ratio_stock, "machine": machine()}
+           "true_error_ratio_sim1_settings": ratio_stock, "true_error_ratio_same_settings": ratio_same,
+           "machine": machine()}
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "results", "tracking_noise.json")
     write_json_atomic(path, doc)
     print(f"true-position RMSE over seeds {seeds[0]}-{seeds[-1]}: "
           + ", ".join(f"{k} {1e3 * v['rmse_true_m_mean']:.1f} mm" for k, v in rows.items())
-          + f"; sim1_noisy / noise-free {ratio:.2f} (bound 1.5), sim1's settings {ratio_stock:.2f} -> {path}")
+          + f"; sim1_noisy / noise-free {ratio:.2f} (bound 1.5), sim1's settings {ratio_stock:.2f}, "
+          f"sim1_noisy's settings without noise {ratio_same:.2f} -> {path}")
     return 0
 
 

@@ -183,10 +183,13 @@ SIM2 = with_overrides(SIM1, {  # arm6_muscle12: 6-DOF arm, 12 Hill muscles, elli
 # against the same noise. Tried and rejected (seeds 0-4): an alpha-beta
 # filter on the measured position (alpha 0.15-0.5, beta 0-0.05, on the
 # learning pairs and the command or on the pairs only) lags the babbling
-# motions: 16.1 mm at best (alpha 0.5, beta 0), up to 76 mm.
+# motions: 16.1 mm at best (alpha 0.5, beta 0), up to 76 mm. Then, on seeds
+# 0-9 at opt_obs 600, delay 3 (15.4 mm): points per local GP 400 / 800: 14.9
+# / 14.9; 400 points and 24,000 babbling steps: 14.5; 36,000 steps: 15.0 (400)
+# / 15.8 (800): more samples to average the noise over, up to a point.
 SIM1_NOISY = with_overrides(SIM1, {
     "sensing.marker_noise_m": 0.005, "sensing.length_noise_m": 0.0005,
-    "babbling.opt_obs": 600, "learner.delay": 3,
+    "babbling.opt_obs": 600, "learner.delay": 3, "learner.max_points": 400, "babbling.learn_steps": 24000,
 })
 # The 7-DOF arm with 17 PAMs, a figure 8 with 150 points. Commands are
 # pressures in bar (0..6): the exploration noise is in bar too. As the

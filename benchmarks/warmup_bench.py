@@ -2,10 +2,11 @@
 """The registry's hyperparameter warm-up at a control rate: does any update wait for a fit? (issue 17)
 
 ``make_regressor(name, n_inputs, n_outputs)`` of the GP family and LWPR tunes its hyperparameters on a worker
-thread (core/warmup_tuned_regressor.h): an early fit on the first 100 distinct samples, swapped in 100 samples
-after it starts, then a fit on every 5th of the first 2,000, swapped in 500 samples later. At a control rate the
-fits finish within those lags, so no update waits; replayed as fast as possible, the update of a swap waits for
-the whole fit.
+thread (core/warmup_tuned_regressor.h): the GP family's early fits on the first 25, 50, ..., 400 distinct
+samples, each swapped in as many samples after it starts, then a fit on every 2nd of the first 1,600, swapped in
+1,500 samples later (LWPR: 100 and 200, then every 5th of 2,000, 500 later). At a control rate the fits finish
+within those lags, so no update waits; replayed as fast as possible, the update of a swap waits for the whole
+fit.
 
 For each learner, on one synthetic 7-joint inverse-dynamics-like stream (21 standardised inputs, 7 targets; no
 recording needed), two runs of the same samples:
@@ -14,7 +15,7 @@ recording needed), two runs of the same samples:
   until the next period), as a controller runs;
 - ``unpaced``: back to back, as ``evaluate_stream`` replays a recording.
 
-Each gives the update time per sample (median, p99.9, max; the max over the updates of the two swaps), the time
+Each gives the update time per sample (median, p99.9, max; the max over the updates of the swaps), the time
 the swaps waited (``wait_seconds``) and the fits took (``tuning_seconds``), and the same for the learner as
 configured (``hyperparameters="given"``) paced, for reference.
 

@@ -4,7 +4,7 @@
 ``make_regressor(name, n_inputs, n_outputs)`` of the GP family and LWPR tunes its hyperparameters on a worker
 thread (core/warmup_tuned_regressor.h): the GP family's early fits on the first 25, 50, ..., 400 distinct
 samples, each swapped in as many samples after it starts, then a fit on every 2nd of the first 1,600, swapped in
-1,500 samples later (LWPR: 100 and 200, then every 5th of 2,000, 500 later). At a control rate the fits finish
+2,500 samples later (LWPR: 100 and 200, then every 5th of 2,000, 500 later). At a control rate the fits finish
 within those lags, so no update waits; replayed as fast as possible, the update of a swap waits for the whole
 fit.
 
@@ -97,7 +97,7 @@ def main(argv=None):
         args.rate = 1000.0 if args.quick else 125.0
     if not args.rate > 0:
         ap.error("--rate must be > 0")
-    T = 700 if args.quick else 3200
+    T = 700 if args.quick else 4400  # past the final swap (1,600 distinct samples + 2,500)
     warm = dict(warmup_samples=60, warmup_lag=100) if args.quick else {}
     X, Y = stream(T)
     t_run = time.perf_counter()

@@ -220,7 +220,7 @@ later (default 25; LWPR 100); then again each time the samples double (50,
 100, ... with lags 50, 100, ..., while fewer than warmup_samples); then the
 final fit, on every warmup_stride-th of the first warmup_samples x
 warmup_stride distinct samples (default 800 x 2; LWPR 400 x 5), swapped in
-warmup_lag samples later (default 1500; LWPR 500). Distinct: a sample whose x
+warmup_lag samples later (default 2500; LWPR 500). Distinct: a sample whose x
 repeats the previous one (a robot at rest) is learned but not kept for the
 fits. Each tuned learner has learned every kept sample; the update of a
 swap waits for the worker if it is not done (wait_seconds). The swaps come

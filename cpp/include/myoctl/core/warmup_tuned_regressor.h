@@ -87,7 +87,7 @@ struct WarmupTunedConfig {
   Index first_lag = 25;        // L1 >= 0: updates from the first early fit's start to its swap; doubles too
   Index warmup_samples = 800;  // W >= 1: samples the final fit fits
   Index stride = 2;            // S >= 1: the final fit fits every S-th of the first W x S kept samples
-  Index lag = 1500;            // L >= 0: updates from the final fit's start to its swap
+  Index lag = 2500;            // L >= 0: updates from the final fit's start to its swap
 };
 
 class WarmupTunedRegressor final : public OnlineRegressor {

@@ -12,10 +12,13 @@
 //   warmup_stride    S, int >= 1, default 2 / 5: the final fit fits every S-th
 //                    of the first W x S distinct samples (all of them are
 //                    learned)
-//   warmup_lag       L, int >= 0, default 1500 / 500: samples from the start
+//   warmup_lag       L, int >= 0, default 2500 / 500: samples from the start
 //                    of the final fit to its swap (the fit runs on a worker
-//                    thread: an 800-point kernel fit takes about 10 s on one
-//                    core, 1,200 samples at 120 Hz)
+//                    thread: an 800-point kernel fit and the replay of the
+//                    kept samples took about 12 s on this project's machine,
+//                    1,500 samples at 125 Hz: the swap then waited 15 ms;
+//                    2,500 leaves twice the time, and the seeds-1-3 nMSE
+//                    moved by at most 4 %)
 //   warmup_first_samples  W1, int >= 0, default 25 / 100: the first early
 //                    fit's samples (all of the first W1 distinct ones; 0: no
 //                    early fit); the early fits double (2 W1, 4 W1, ... < W)

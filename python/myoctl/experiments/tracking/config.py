@@ -201,7 +201,8 @@ SIM1_NOISY = with_overrides(SIM1, {
 # axis: 3.5; learner.delay 9 / 12: 0.86 / 2.7; the PAM lengths instead of
 # pressures and tensions: 1.2, delay 9: 2.5; a still hand: 0.95), while
 # pam17_lengths, sensing the PAM lengths through the model's own 10 ms dead
-# time, does (seed 0: 0.55). The PAM arm hangs at the
+# time, did on tuning seed 0 (0.55) but not on held-out seed 100 (0.99, a
+# still hand 0.94: docs/results/tracking/pam17_lengths). The PAM arm hangs at the
 # edge of its reach, so the trajectory is centred on the workspace.
 PAM17_LENGTHS = with_overrides(SIM2, {  # preset "pam17_lengths": our sensing, not the paper's
     "plant.model": "arm7_pam17", "plant.control_dt": 0.1, "learner.input_scale": 0.5,

@@ -87,8 +87,10 @@ def test_interrupted_run_keeps_the_previous_result_and_leaves_no_partial_files(t
     before = (out / "result.json").read_text()
     names = sorted(os.listdir(out))
     # A full sim1 run takes seconds: interrupt it while it learns.
+    # SIGINT as a terminal delivers it: a job started in the background (a CI runner's) inherits it ignored.
     p = subprocess.Popen([sys.executable, "-m", "myoctl", "run", "tracking", "--out", str(out), "--no-progress"],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(2.5)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=60)

@@ -104,7 +104,9 @@ def test_ctrl_c_leaves_no_half_written_run_and_the_sweep_resumes(tmp_path):
     out = tmp_path / "sw"
     args = [sys.executable, "-m", "myoctl", "sweep", "tracking", "--quick", "--seeds", "6", "--out", str(out),
             "--workers", "2"] + [a for s in TINY for a in ("--set", s)]
-    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+    # SIGINT as a terminal delivers it: a job started in the background (a CI runner's) inherits it ignored.
+    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     runs = out / "runs"
     deadline = time.time() + 120
     while time.time() < deadline:  # interrupt once some, not all, runs have finished

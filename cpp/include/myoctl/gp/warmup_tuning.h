@@ -17,8 +17,9 @@
 //                    thread: an 800-point kernel fit and the replay of the
 //                    kept samples took about 12 s on this project's machine,
 //                    1,500 samples at 125 Hz: the swap then waited 15 ms;
-//                    2,500 leaves twice the time, and the seeds-1-3 nMSE
-//                    moved by at most 4 %)
+//                    2,500 leaves twice the time, and moved the nMSE of
+//                    six learner-stream pairs on tuning seeds 1-2 by at
+//                    most 4 %)
 //   warmup_first_samples  W1, int >= 0, default 25 / 100: the first early
 //                    fit's samples (all of the first W1 distinct ones; 0: no
 //                    early fit); the early fits double (2 W1, 4 W1, ... < W)
@@ -28,8 +29,8 @@
 // tuning seeds 1-3 of the simulated inverse-dynamics streams and on the
 // UR10 stream (issue 17; seeds 100-109 are the held-out results): against
 // the former one early fit on 100 samples and a final fit on every 5th of
-// 2,000, the local GPs' nMSE over the tuned learner's fell on 10 of those 12
-// streams (e.g. 2.22 -> 1.38x); 400 points fitted gave a visibly worse kernel
+// 2,000, the local GPs' nMSE over the tuned learner's fell on 10 of the 12
+// stream-seed pairs measured (e.g. 2.22 -> 1.38x); 400 points fitted gave a visibly worse kernel
 // than 800 (0.099 against 0.059 nMSE from the first sample, sim rhythmic).
 // GP family (tuned: the SE kernel "lengthscales", "signal_var", "noise_var";
 // a given "lengthscale(s)"/"signal_var"/"noise_var" with hyperparameters =

@@ -145,10 +145,15 @@ ObserveReport BodyScheme::observe(const VectorRef& a, const std::vector<std::opt
     if (scored->outlier) ++report.outliers;
     // A failing run ends with as many samples in a row within the
     // thresholds as would recall a frozen model: a blocked joint near its
-    // commanded angle gives a within sample by chance now and then.
+    // commanded angle gives a within sample by chance now and then. It ends
+    // too at a sample within them while the model is still valid: the
+    // failures before were isolated (a flipped tag, a wrong detection) and
+    // did not change the body, so the samples before this one must not
+    // start the window new models are seeded from (mixed in, they kept a
+    // bent link's new models invalid for up to 75 samples).
     if (e.model->within_thresholds(*scored)) {
       e.within_run = std::min(e.within_run + 1, config_.local.change_samples);  // bounded: it never wraps
-      if (e.within_run >= config_.local.change_samples) e.failing_since = -1;
+      if (e.within_run >= config_.local.change_samples || e.model->valid()) e.failing_since = -1;
     } else {
       e.within_run = 0;
       if (e.failing_since < 0) e.failing_since = t;

@@ -276,6 +276,41 @@ TEST(BodyScheme, PatienceCountsFromTheFirstSampleOfTheFailingRun) {
   EXPECT_EQ(late, detected_late + c.patience - 1);
 }
 
+TEST(BodyScheme, AnIsolatedOutlierBeforeAChangeDoesNotStartItsFailingRun) {
+  // A flipped end tag, then a sample the end link's model predicts within
+  // its thresholds (still valid: the flip did not change the body), then the
+  // block: the failing run starts at the block, so the new models are
+  // sampled patience samples after it, seeded from the blocked body only.
+  // Counted from the flip instead, they were sampled two samples earlier and
+  // seeded from two samples of the moving joint as well.
+  auto chain = noisy_chain(2);
+  const BodySchemeConfig c = testing::scheme_config(chain);
+  BodyScheme scheme(c);
+  Rng rng(12);
+  babble(scheme, chain, rng, 60);
+  ASSERT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {1}}}));
+  Vector q = rng.uniform_vector(2, -1.2, 1.2);
+  auto flipped = chain.observe(q, rng);
+  flipped[2]->rotation = Eigen::AngleAxisd(2.6, Eigen::Vector3d::UnitX()).toRotationMatrix() * flipped[2]->rotation;
+  ObserveReport r = scheme.observe(q, flipped);
+  ASSERT_GE(r.outliers, 1);
+  ASSERT_TRUE(r.tree_found);
+  q = rng.uniform_vector(2, -1.2, 1.2);
+  r = scheme.observe(q, chain.observe(q, rng));
+  ASSERT_TRUE(r.tree_found);
+  chain.block(1, 0.4);
+  int sampled_at = -1, recovered = -1;
+  for (int t = 0; t < 40 && recovered < 0; ++t) {
+    q = rng.uniform_vector(2, -1.2, 1.2);
+    r = scheme.observe(q, chain.observe(q, rng));
+    if (sampled_at < 0 && r.models_sampled > 0) sampled_at = t;
+    if (sampled_at >= 0 && r.tree_found) recovered = t;
+  }
+  EXPECT_EQ(sampled_at, c.patience - 1);
+  EXPECT_LE(recovered, c.patience + 10);
+  EXPECT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {}}}));
+}
+
 TEST(BodyScheme, AnEngineeredStructurePredictsBeforeItIsValid) {
   const auto chain = noisy_chain(2);
   BodySchemeConfig c = testing::scheme_config(chain);

@@ -354,6 +354,46 @@ TEST(LocalModel, SeedLeavesAFlippedTagOutOfItsScoresAndItsFit) {
   EXPECT_LT(m.error(probe, z).rotation, bias / 3);
 }
 
+TEST(LocalModel, SeedTrimsAGrossOutlierThatBiasesEveryLeaveOneOutFitBeyondTheGate) {
+  // A tag seen flipped by 2.6 rad (a square tag's pose ambiguity seen edge-on) in a
+  // seed window of 12 from a link whose noise is small (gate 3 x 3 x 0.01 rad):
+  // every leave-one-out fit the flip is in is rotated by ~0.2 rad, so every
+  // other sample is beyond the gate as well and no pass finds an inlier to
+  // keep. The worst-scored sample is trimmed instead (at most the fraction
+  // min_inlier_fraction allows) and the window scored again.
+  Rng rng(8);
+  auto chain = noisy_chain();
+  chain.rotation_noise = 0.003;
+  chain.block(1, 0.4);
+  auto samples = babble_samples(chain, rng, 12);
+  samples[4].second.rotation = Eigen::AngleAxisd(2.6, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                               samples[4].second.rotation;
+  LocalModelConfig c = noisy_config();
+  c.sigma_rotation = 0.01;
+  LocalModel m(1, 2, {}, 2, c);
+  m.seed(samples, true);
+  EXPECT_EQ(m.test_error().n, 12);
+  EXPECT_EQ(m.test_error().inliers, 11);
+  EXPECT_TRUE(m.valid());
+  EXPECT_EQ(m.n_train(), 11);
+  auto clean = samples;
+  clean.erase(clean.begin() + 4);
+  LocalModel plain(1, 2, {}, 2, c);
+  plain.seed(clean);
+  const Vector probe = Vector::Constant(2, 0.3);
+  EXPECT_EQ(m.predict(probe).rotation, plain.predict(probe).rotation);
+  // Two flips of the 12: more than the 20 % of outliers a valid model may
+  // have is not trimmed away (the model stays invalid, learning).
+  auto two = samples;
+  two[9].second.rotation = Eigen::AngleAxisd(-2.6, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                           two[9].second.rotation;
+  two[2].second.rotation = Eigen::AngleAxisd(2.6, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                           two[2].second.rotation;
+  LocalModel three_flips(1, 2, {}, 2, c);
+  three_flips.seed(two, true);
+  EXPECT_FALSE(three_flips.valid());
+}
+
 TEST(LocalModel, AYoungModelThatPredictsItsDataDoesNotLearnAFlippedTag) {
   Rng rng(9);
   auto samples = rigid_samples_with_a_flip(rng);

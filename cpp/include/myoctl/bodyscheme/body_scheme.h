@@ -34,7 +34,8 @@
 //     patience_from_first_failure, our reading, the samples count from the
 //     first of the failing run of a structure model that made the structure
 //     invalid: samples beyond a threshold, a few within among them, ended by
-//     change_samples within in a row. A change is noticed change_samples
+//     change_samples within in a row, or by one within while the model is
+//     still valid (the failures before it were isolated: a flipped tag). A change is noticed change_samples
 //     samples after it happened, more if markers are unseen meanwhile, and
 //     the body was without a valid structure from its first sample), new local
 //     models are sampled (before the first structure the initial pool just

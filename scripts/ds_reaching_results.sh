@@ -2,7 +2,8 @@
 # Regenerates docs/results/ds_reaching (the README's ds_reaching table and
 # figures) from the code at HEAD. Seeds 1-10 are held out: the settings
 # (controller.time_scale, teacher.clearance_m, the start grid) were chosen on
-# seed 0, whose sweeps are kept as tuning_*. About 20 min
+# seed 0, whose sweeps are kept as tuning_*; the grasp preset's time_scale on
+# seeds 0 and 11-17 (tuning_time_scale_grasp_seeds11_18 keeps part of it). About 26 min
 # on this project's 2-core machine with 2 workers. Then:
 #   myoctl report docs/results --out /tmp/report.html --readme README.md
 set -euo pipefail
@@ -20,6 +21,8 @@ for p in box grasp; do
   $M sweep ds_reaching --preset $p --grid controller.time_scale=4,8,12,16 --seeds 1 --first-seed 0 $W \
     --out $D/tuning_time_scale_$p
 done
+$M sweep ds_reaching --preset grasp --grid controller.time_scale=8,10,12 --seeds 8 --first-seed 11 $W \
+  --out $D/tuning_time_scale_grasp_seeds11_18
 $M sweep ds_reaching --preset box --grid model.max_components=8,16 --seeds 1 --first-seed 0 $W \
   --out $D/tuning_max_components_box
 $M sweep ds_reaching --preset grasp --grid model.max_components=4,8,12,16 --seeds 1 --first-seed 0 $W \

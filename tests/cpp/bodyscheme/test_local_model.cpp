@@ -354,13 +354,12 @@ TEST(LocalModel, SeedLeavesAFlippedTagOutOfItsScoresAndItsFit) {
   EXPECT_LT(m.error(probe, z).rotation, bias / 3);
 }
 
-TEST(LocalModel, SeedTrimsAGrossOutlierThatBiasesEveryLeaveOneOutFitBeyondTheGate) {
-  // A tag seen flipped by 2.6 rad (a square tag's pose ambiguity seen edge-on) in a
-  // seed window of 12 from a link whose noise is small (gate 3 x 3 x 0.01 rad):
-  // every leave-one-out fit the flip is in is rotated by ~0.2 rad, so every
-  // other sample is beyond the gate as well and no pass finds an inlier to
-  // keep. The worst-scored sample is trimmed instead (at most the fraction
-  // min_inlier_fraction allows) and the window scored again.
+TEST(LocalModel, SeedLeavesOutAFlipOfHalfATurnAtSmallNoiseAndIsInvalidWithThree) {
+  // A tag seen flipped by 2.6 rad (the deformed-limb runs' flips, where the
+  // noise is small: gate 3 x 3 x 0.01 rad) in a seed window of 12: the
+  // leave-one-out passes leave it out of the scores and the fit, and the
+  // model is valid. Three such flips (25 %, more outliers than a valid model
+  // may have) leave it invalid.
   Rng rng(8);
   auto chain = noisy_chain();
   chain.rotation_noise = 0.003;
@@ -382,15 +381,13 @@ TEST(LocalModel, SeedTrimsAGrossOutlierThatBiasesEveryLeaveOneOutFitBeyondTheGat
   plain.seed(clean);
   const Vector probe = Vector::Constant(2, 0.3);
   EXPECT_EQ(m.predict(probe).rotation, plain.predict(probe).rotation);
-  // Two flips of the 12: more than the 20 % of outliers a valid model may
-  // have is not trimmed away (the model stays invalid, learning).
-  auto two = samples;
-  two[9].second.rotation = Eigen::AngleAxisd(-2.6, Eigen::Vector3d::UnitY()).toRotationMatrix() *
-                           two[9].second.rotation;
-  two[2].second.rotation = Eigen::AngleAxisd(2.6, Eigen::Vector3d::UnitY()).toRotationMatrix() *
-                           two[2].second.rotation;
+  auto three = samples;  // samples[4] flipped already
+  three[9].second.rotation = Eigen::AngleAxisd(-2.6, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                             three[9].second.rotation;
+  three[2].second.rotation = Eigen::AngleAxisd(2.6, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                             three[2].second.rotation;
   LocalModel three_flips(1, 2, {}, 2, c);
-  three_flips.seed(two, true);
+  three_flips.seed(three, true);
   EXPECT_FALSE(three_flips.valid());
 }
 

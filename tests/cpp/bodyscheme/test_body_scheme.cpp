@@ -43,6 +43,9 @@ std::vector<std::tuple<int, int, std::vector<int>>> links(const BodyScheme& sche
 }
 
 const std::vector<std::tuple<int, int, std::vector<int>>> kChain3{{0, 1, {0}}, {1, 2, {1}}, {2, 3, {2}}};
+const std::vector<std::tuple<int, int, std::vector<int>>> kChain2{{0, 1, {0}}, {1, 2, {1}}};
+// The two-link chain with its end joint blocked: the last link rigid (no action).
+const std::vector<std::tuple<int, int, std::vector<int>>> kChain2RigidEnd{{0, 1, {0}}, {1, 2, {}}};
 
 TEST(BodyScheme, LearnsTheKinematicChainFromScratch) {
   const auto chain = noisy_chain(3);
@@ -122,7 +125,7 @@ TEST(BodyScheme, DetectsABlockedJointRecoversAndReturnsAfterTheRepair) {
   BodyScheme scheme(c);
   Rng rng(12);
   babble(scheme, chain, rng, 60);
-  ASSERT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {1}}}));
+  ASSERT_EQ(links(scheme), kChain2);
 
   // Block the end-effector joint: the structure turns invalid within a few
   // samples, and after `patience` samples a rigid model of the last link
@@ -139,7 +142,7 @@ TEST(BodyScheme, DetectsABlockedJointRecoversAndReturnsAfterTheRepair) {
   EXPECT_LE(detected, 5);
   ASSERT_GE(recovered, c.patience - 1);
   EXPECT_LE(recovered, c.patience + 10);
-  EXPECT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {}}}));
+  EXPECT_EQ(links(scheme), kChain2RigidEnd);
 
   // Repair: the remembered model of the moving joint explains the body again
   // as soon as its test window has flushed, without sampling.
@@ -220,7 +223,7 @@ TEST(BodyScheme, FlippedAndMissingTagsSwitchToNoRival) {
   babble(scheme, chain, rng, 60);
   chain.release(1);
   babble(scheme, chain, rng, 30);
-  ASSERT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {1}}}));
+  ASSERT_EQ(links(scheme), kChain2);
   // A remembered rigid model of link (1, 2) is there; a flipped tag is beyond
   // the thresholds of both, so the structure stays.
   chain.flipped = 0.1;
@@ -234,7 +237,7 @@ TEST(BodyScheme, FlippedAndMissingTagsSwitchToNoRival) {
   }
   EXPECT_GT(outliers, 20);
   EXPECT_EQ(recalled, 0);
-  EXPECT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {1}}}));
+  EXPECT_EQ(links(scheme), kChain2);
 }
 
 // After a block that the structure takes `delay` samples to notice (the
@@ -288,7 +291,7 @@ TEST(BodyScheme, AnIsolatedOutlierBeforeAChangeDoesNotStartItsFailingRun) {
   BodyScheme scheme(c);
   Rng rng(12);
   babble(scheme, chain, rng, 60);
-  ASSERT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {1}}}));
+  ASSERT_EQ(links(scheme), kChain2);
   Vector q = rng.uniform_vector(2, -1.2, 1.2);
   auto flipped = chain.observe(q, rng);
   flipped[2]->rotation = Eigen::AngleAxisd(2.6, Eigen::Vector3d::UnitX()).toRotationMatrix() * flipped[2]->rotation;
@@ -308,7 +311,7 @@ TEST(BodyScheme, AnIsolatedOutlierBeforeAChangeDoesNotStartItsFailingRun) {
   }
   EXPECT_EQ(sampled_at, c.patience - 1);
   EXPECT_LE(recovered, c.patience + 10);
-  EXPECT_EQ(links(scheme), (std::vector<std::tuple<int, int, std::vector<int>>>{{0, 1, {0}}, {1, 2, {}}}));
+  EXPECT_EQ(links(scheme), kChain2RigidEnd);
 }
 
 TEST(BodyScheme, AnEngineeredStructurePredictsBeforeItIsValid) {

@@ -81,10 +81,9 @@ class ControllerConfig(Config):
                                     "unit of its constants; read per control step (1), gamma has fallen to 0.2 by "
                                     "step 100 of a 500-step motion and the attractor, not the task model, makes "
                                     "most of it. 12 was chosen on seed 0 among 4, 8 and 12 as the value with the "
-                                    "most successes over both tasks and both models (tuning_time_scale_*); the grasp preset uses 10: on "
-                                    "tuning seeds 0 and 11-17 the acceleration model's grasp successes were 9.6 / "
-                                    "12.5 / 12.9 / 11.4 / 10.1 / 6.8 of 21 at 8 / 9 / 10 / 11 / 12 / 14 "
-                                    "(tuning_time_scale_grasp_seeds11_18 keeps 8, 10, 12 on seeds 11-18)")
+                                    "most successes over both tasks and both models (tuning_time_scale_*); the grasp preset uses 10, chosen "
+                                    "among 8-14 on tuning seeds 0 and 11-17 for the acceleration model's grasp "
+                                    "successes (tuning_time_scale_grasp_seeds11_18 keeps 8, 10, 12 on seeds 11-18)")
     steps: int = setting(500, unit="steps", range="[10, 100000]",
                          doc="the time-normalised motion's length (the paper's 500); the velocity model's t runs "
                              "over it")

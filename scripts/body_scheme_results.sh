@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Regenerates docs/results/body_scheme (the README's body_scheme table and
-# figures) from the code at HEAD. Seeds 220-239 are held out: the settings
-# were developed on seeds 0-2 and 100, and seeds 200-219 (the held-out set
-# until the failing-run fix of stop 37 was found on its deformed-limb runs
-# 204, 207, 208, 217 and 219) have been looked at. Table I: 20 runs per fault and noise
-# level, and without rival recall at the vision noise (the ablation); Fig. 7:
-# 10 runs per noise level. About 40 min on this project's 2-core machine with
-# 2 workers. Then:
+# figures) from the code at HEAD. Seeds 240-259 are held out: the settings
+# were developed on seeds 0-2 and 100, the GP lengthscale chosen on seeds
+# 0-17 (the tuning_lengthscale_* sweeps below); seeds 200-219 (the held-out
+# set until the failing-run fix of stop 37 was found on its deformed-limb runs
+# 204, 207, 208, 217 and 219) and 220-239 (the held-out set at a 1 rad
+# lengthscale; deformed-limb seed 230 was traced) have been looked at.
+# Table I: 20 runs per fault and noise level, and without rival recall at the
+# vision noise (the ablation); Fig. 7: 10 runs per noise level. About 55 min on
+# this project's 2-core machine with 2 workers. Then:
 #   myoctl report docs/results --out /tmp/report.html --readme README.md
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,17 +17,26 @@ D=docs/results/body_scheme
 W="--workers ${WORKERS:-2}"
 rm -rf "$D"
 mkdir -p "$D"
-$M run body_scheme --preset blocked_joint --seed 220 --out $D/blocked_joint_seed220 --no-progress
-$M run body_scheme --preset fig7 --seed 220 --out $D/fig7_seed220 --no-progress
-$M run body_scheme --preset fig7_paper_noise --seed 220 --out $D/fig7_paper_noise_seed220 --no-progress
+$M run body_scheme --preset blocked_joint --seed 240 --out $D/blocked_joint_seed240 --no-progress
+$M run body_scheme --preset fig7 --seed 240 --out $D/fig7_seed240 --no-progress
+$M run body_scheme --preset fig7_paper_noise --seed 240 --out $D/fig7_paper_noise_seed240 --no-progress
 for p in blocked_joint blocked_joint_paper_noise deformed_limb deformed_limb_paper_noise; do
-  $M sweep body_scheme --preset $p --seeds 20 --first-seed 220 $W --out $D/$p
+  $M sweep body_scheme --preset $p --seeds 20 --first-seed 240 $W --out $D/$p
 done
 # The ablation: remembered models recalled only after change_samples samples in a row.
 for p in blocked_joint deformed_limb; do
-  $M sweep body_scheme --preset $p --set learner.rival_recall=false --seeds 20 --first-seed 220 $W \
+  $M sweep body_scheme --preset $p --set learner.rival_recall=false --seeds 20 --first-seed 240 $W \
     --out $D/${p}_no_rival_recall
 done
 for p in fig7 fig7_paper_noise tool tool_paper_noise; do
-  $M sweep body_scheme --preset $p --seeds 10 --first-seed 220 $W --out $D/$p
+  $M sweep body_scheme --preset $p --seeds 10 --first-seed 240 $W --out $D/$p
+done
+# The lengthscale's choice, on the dev seeds (not the held-out ones).
+for p in deformed_limb blocked_joint; do
+  $M sweep body_scheme --preset $p --grid learner.lengthscale=1.0,2.0 --seeds 18 --first-seed 0 $W \
+    --out $D/tuning_lengthscale_$p
+done
+for p in fig7 fig7_paper_noise; do
+  $M sweep body_scheme --preset $p --grid learner.lengthscale=1.0,2.0 --seeds 6 --first-seed 0 $W \
+    --out $D/tuning_lengthscale_$p
 done

@@ -72,5 +72,13 @@ CLAIMS = (
     + (Claim("visibility", "markers visible 86.8 % of the time (the paper's hardware)", "0.868", "visibility", ">=",
              PAPER_VISIBILITY, where={"scenario.kind": "failure", "vision.noise": "vision"},
              protocol="fraction of marker observations detected over all frames of the run (babbling checked "
-                      "for predicted visibility, so ours is not the paper's free babbling)"),)
+                      "for predicted visibility, so ours is not the paper's free babbling)"),
+       Claim("real_time", "the whole method runs in real time for the camera loop: its update per sample (every "
+                          "local model's, and the structure search) is faster than a camera frame",
+             "(not the paper's: issue 16's target) update p99 < frame time", "timing.update_ms.p99", "<", 0.05,
+             kind="beats_metric", other="timing.frame_ms.median",
+             where={"scenario.kind": "failure", "vision.noise": "vision"},
+             protocol="wall clock per sample on this project's 2-core machine with 2 runs at once: BodyScheme.observe's "
+                      "p99 against the median frame (rendering the 1280 x 960 image and detecting the tags); Welch's "
+                      "t-test over the seeds", unit="ms"),)
 )

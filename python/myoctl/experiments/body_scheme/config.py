@@ -82,10 +82,9 @@ class LearnerConfig(Config):
     test_window: int = setting(15, unit="samples", range="[1, 10000]", doc="test window (the paper's 15)")
     min_test: int = setting(5, unit="samples", range="[1, 10000]", doc="test samples before a model can be valid")
     lengthscale: float = setting(2.0, unit="rad", range="(0, 100]",
-                                 doc="GP lengthscale on every action (chosen on dev seeds 0-17 against 1 rad: "
-                                     "the tuning_lengthscale_* sweeps of docs/results/body_scheme; a bent "
-                                     "link's new model predicts its test samples better with the smoother "
-                                     "kernel)")
+                                 doc="GP lengthscale on every action (chosen against 1 rad on dev seeds: 0-17 "
+                                     "for Table I, 0-5 for Fig. 7; the tuning_lengthscale_* sweeps of "
+                                     "docs/results/body_scheme, where the deformed limb recovered sooner)")
     outlier_factor: float = setting(3.0, range="[1, 100]", doc="outlier gate in units of the threshold 3 sigma")
     min_inlier_fraction: float = setting(0.8, range="(0, 1]", doc="inliers a valid model needs in its test window")
     change_samples: int = setting(3, unit="samples", range="[1, 1000]",

@@ -88,6 +88,8 @@ void bind_configs(py::module_& m) {
       .def_readwrite("min_inlier_fraction", &LocalModelConfig::min_inlier_fraction, "of the test window, in (0, 1]")
       .def_readwrite("change_samples", &LocalModelConfig::change_samples,
                      ">= 1: this many samples in a row beyond the thresholds make a model invalid at once")
+      .def_readwrite("learn_beyond_thresholds", &LocalModelConfig::learn_beyond_thresholds,
+                     "whether an established valid model learns a sample it mispredicts beyond a threshold")
       .def_property_readonly("threshold_translation", &LocalModelConfig::threshold_translation, "3 sigma_translation, m")
       .def_property_readonly("threshold_rotation", &LocalModelConfig::threshold_rotation, "3 sigma_rotation, rad")
       .def("validate", &LocalModelConfig::validate, "ValueError naming the first field out of range.");

@@ -5,9 +5,13 @@
 # 0-17 (Table I) and 0-5 (Fig. 7): the tuning_lengthscale_* sweeps below; seeds 200-219 (the held-out
 # set until the failing-run fix of stop 37 was found on its deformed-limb runs
 # 204, 207, 208, 217 and 219) and 220-239 (the held-out set at a 1 rad
-# lengthscale; deformed-limb seed 230 was traced) have been looked at.
+# lengthscale; deformed-limb seed 230 was traced) have been looked at. The
+# learner.learn_beyond_thresholds = false default was chosen on dev seeds 0-5
+# (the tuning_learn_beyond_thresholds_* sweeps below) after 240-259 had shown,
+# at the previous code, that a blocked roll joint goes mostly unnoticed at the
+# paper's noise (also seen on the dev seeds): 240-259 stay the held-out set.
 # Table I: 20 runs per fault and noise level, and without rival recall at the
-# vision noise (the ablation); Fig. 7: 10 runs per noise level. About 55 min on
+# vision noise (the ablation); Fig. 7: 10 runs per noise level. About 60 min on
 # this project's 2-core machine with 2 workers. Then:
 #   myoctl report docs/results --out /tmp/report.html --readme README.md
 set -euo pipefail
@@ -39,4 +43,9 @@ done
 for p in fig7 fig7_paper_noise; do
   $M sweep body_scheme --preset $p --grid learner.lengthscale=1.0,2.0 --seeds 6 --first-seed 0 $W \
     --out $D/tuning_lengthscale_$p
+done
+# Whether an established valid model learns what it mispredicts, on the dev seeds.
+for p in blocked_joint blocked_joint_paper_noise deformed_limb deformed_limb_paper_noise; do
+  $M sweep body_scheme --preset $p --grid learner.learn_beyond_thresholds=false,true --seeds 6 --first-seed 0 $W \
+    --out $D/tuning_learn_beyond_thresholds_$p
 done

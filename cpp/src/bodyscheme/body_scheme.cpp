@@ -16,7 +16,8 @@ namespace myoctl::bodyscheme {
 namespace {
 
 constexpr const char* kArchiveType = "BodyScheme";
-constexpr std::uint32_t kArchiveVersion = 1;
+// 2: LocalModelConfig::learn_beyond_thresholds (local_model.cpp).
+constexpr std::uint32_t kArchiveVersion = 2;
 constexpr std::int64_t kMaxInt = std::numeric_limits<int>::max();
 
 Vector integers(const std::vector<int>& v) {

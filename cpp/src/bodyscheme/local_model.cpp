@@ -31,7 +31,9 @@ void LocalModelConfig::validate() const {
 namespace {
 
 constexpr const char* kArchiveType = "LocalModel";
-constexpr std::uint32_t kArchiveVersion = 1;
+// 2: LocalModelConfig::learn_beyond_thresholds (version 1 archives load with it
+// true, the behaviour they were written with).
+constexpr std::uint32_t kArchiveVersion = 2;
 constexpr std::int64_t kMaxInt = std::numeric_limits<int>::max();
 // A rotational error is an angle in [0, π] (rounding allowed for).
 constexpr double kMaxAngle = 3.14159265358979323846 + 1e-9;
@@ -48,6 +50,7 @@ void LocalModelConfig::save_to(ArchiveWriter& w, const std::string& prefix) cons
   w.put(prefix + "outlier_factor", outlier_factor);
   w.put(prefix + "min_inlier_fraction", min_inlier_fraction);
   w.put(prefix + "change_samples", static_cast<std::int64_t>(change_samples));
+  w.put(prefix + "learn_beyond_thresholds", static_cast<std::int64_t>(learn_beyond_thresholds ? 1 : 0));
 }
 
 LocalModelConfig LocalModelConfig::load_from(const ArchiveReader& r, const std::string& prefix) {
@@ -61,6 +64,9 @@ LocalModelConfig LocalModelConfig::load_from(const ArchiveReader& r, const std::
   c.outlier_factor = r.get_double(prefix + "outlier_factor", 1.0, kMaxFinite);
   c.min_inlier_fraction = r.get_double(prefix + "min_inlier_fraction", kMinPositive, 1.0);
   c.change_samples = static_cast<int>(r.get_int(prefix + "change_samples", 1, kMaxInt));
+  // Archives of type version 1 (both LocalModel's and BodyScheme's) predate
+  // the setting and learnt every sample.
+  c.learn_beyond_thresholds = r.type_version() >= 2 ? r.get_bool(prefix + "learn_beyond_thresholds") : true;
   r.construct("LocalModelConfig '" + prefix + "'", [&] {
     c.validate();
     return 0;
@@ -129,6 +135,12 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   // mostly inliers. A young model that mispredicts most samples is still
   // learning the region, and learns them all.
   if (scored && scored->outlier && (established_ || mostly_inliers())) return scored;
+  // Nor does an established model learn a sample it mispredicts beyond the
+  // thresholds: that is either noise it already averages over or the start
+  // of a body change, and learning it would absorb the change before
+  // change_samples of them in a row can notice it (a blocked roll joint
+  // moves the end link's rotation by less than the outlier gate).
+  if (!config_.learn_beyond_thresholds && scored && established_ && !within_thresholds(*scored)) return scored;
   push_training(a, z);
   refit();
   return scored;

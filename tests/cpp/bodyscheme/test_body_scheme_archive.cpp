@@ -206,6 +206,24 @@ TEST(LocalModelArchive, ALoadedModelPredictsAndLearnsAsTheSavedOne) {
   }
 }
 
+TEST(LocalModelArchive, LearnBeyondThresholdsRoundTripsAndAVersion1ArchiveLearntEverySample) {
+  for (const bool learn : {false, true}) {
+    LocalModelConfig c;
+    c.learn_beyond_thresholds = learn;
+    const test::ScratchFile file("learn_beyond.bin");
+    LocalModel(0, 1, {0}, 1, c).save(file.path());
+    EXPECT_EQ(LocalModel::load(file.path())->config().learn_beyond_thresholds, learn);
+  }
+  // A version 1 archive predates the setting: its models learnt every sample.
+  const test::ScratchFile file("config_v1.bin");
+  ArchiveWriter w("LocalModelConfigTest", 1);
+  LocalModelConfig c;
+  c.save_to(w, "c.");
+  w.save(file.path());
+  EXPECT_TRUE(LocalModelConfig::load_from(ArchiveReader(file.path(), "LocalModelConfigTest", 2), "c.")
+                  .learn_beyond_thresholds);
+}
+
 TEST(LocalModelArchive, AnUntrainedModelRoundTripsAndAnotherClassIsRejected) {
   const LocalModel original(0, 3, {}, 4, LocalModelConfig());
   const test::ScratchFile file("untrained.bin");

@@ -119,6 +119,44 @@ TEST(LocalModel, AFlippedTagIsAnOutlierAndChangesNothing) {
   EXPECT_TRUE(m.valid());
 }
 
+TEST(LocalModel, AnEstablishedModelDoesNotLearnASampleBeyondItsThresholds) {
+  const auto chain = noisy_chain();
+  Rng rng(5);
+  LocalModel m(1, 2, {1}, 2, noisy_config());
+  feed(m, chain, rng, 60);
+  ASSERT_TRUE(m.established());
+  ASSERT_TRUE(m.valid());
+  const Vector probe = Vector::Constant(2, 0.3);
+  const Pose before = m.predict(probe);
+  // Twice the translational threshold off: beyond it, but inside the
+  // outlier gate (3 x the threshold), as the first samples of a small body
+  // change are.
+  const Vector q = Vector::Constant(2, 0.2);
+  const auto obs = chain.observe(q, rng);
+  Pose shifted = relative_transform(*obs[1], *obs[2]);
+  shifted.position.x() += 2.0 * m.config().threshold_translation();
+  const auto s = m.add(q, shifted);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_FALSE(s->outlier);
+  EXPECT_GT(s->error.translation, m.config().threshold_translation());
+  EXPECT_TRUE(m.valid());
+  EXPECT_EQ(m.predict(probe).position, before.position);  // not learnt
+  EXPECT_EQ(m.predict(probe).rotation, before.rotation);
+  // A sample within the thresholds is learnt.
+  feed(m, chain, rng, 1);
+  EXPECT_NE(m.predict(probe).position, before.position);
+  // With learn_beyond_thresholds the shifted sample is learnt as well.
+  LocalModelConfig c = noisy_config();
+  c.learn_beyond_thresholds = true;
+  Rng rng2(5);
+  LocalModel learner(1, 2, {1}, 2, c);
+  feed(learner, chain, rng2, 60);
+  ASSERT_TRUE(learner.valid());
+  const Pose learner_before = learner.predict(probe);
+  learner.add(q, shifted);
+  EXPECT_NE(learner.predict(probe).position, learner_before.position);
+}
+
 TEST(LocalModel, FreezesWhenTheJointBlocksAndIsValidAgainWhenReleased) {
   auto chain = noisy_chain();
   Rng rng(4);

@@ -28,7 +28,12 @@
 //      and the GPs are refitted, unless the model is established and invalid:
 //      an established model that stops predicting its data (a blocked joint,
 //      a bent link) is frozen as it was, kept for when the body returns to
-//      the state it describes, not retrained on the changed body.
+//      the state it describes, not retrained on the changed body. An
+//      established valid model does not learn a sample it mispredicts
+//      beyond a threshold either (unless learn_beyond_thresholds): learning the first samples of a change
+//      would absorb it (a blocked roll joint at the paper's noise moved the
+//      end link's rotation by less than the outlier gate, and the model
+//      followed it) before change_samples of them in a row notice it.
 // Validity (the paper's test, θ = 3σ): at least min_test samples in the test
 // window (an established model: min(min_test, change_samples)), the mean
 // translational error of its inliers < 3 σ_trans, the mean rotational
@@ -91,6 +96,9 @@ struct LocalModelConfig {
   double outlier_factor = 3.0;       // outlier gate in units of the threshold 3σ (>= 1)
   double min_inlier_fraction = 0.8;  // of the test window, in (0, 1]
   int change_samples = 3;            // this many samples in a row beyond the thresholds: invalid at once, >= 1
+  // Whether an established valid model learns a sample it mispredicts
+  // beyond a threshold (the protocol's step 3 below; false: it does not).
+  bool learn_beyond_thresholds = false;
 
   double threshold_translation() const { return 3.0 * sigma_translation; }
   double threshold_rotation() const { return 3.0 * sigma_rotation; }

@@ -89,6 +89,11 @@ class LearnerConfig(Config):
     min_inlier_fraction: float = setting(0.8, range="(0, 1]", doc="inliers a valid model needs in its test window")
     change_samples: int = setting(3, unit="samples", range="[1, 1000]",
                                   doc="this many samples in a row beyond the thresholds make a model invalid at once")
+    learn_beyond_thresholds: bool = setting(
+        False, doc="an established valid model learns the samples it mispredicts beyond a threshold; false (chosen "
+                   "on dev seeds 0-5: the tuning_learn_beyond_thresholds sweep, where a blocked roll joint at the "
+                   "paper's noise was noticed in 5 runs of 6 against 3): it does not, so the first samples of a "
+                   "body change are not absorbed before change_samples of them notice it")
     threshold_scale: float = setting(1.0, range="(0, 100]",
                                      doc="the thresholds are threshold_scale x 3 sigma of the measured noise "
                                          "(1: the paper's theta = 3 sigma)")

@@ -293,6 +293,10 @@ def test_online_models_are_in_the_registry():
     m = _core.make_regressor("incremental_gp", 3, 2, max_points=20, mode="cholesky", hyperparameters="given")
     assert isinstance(m, gp.IncrementalGP) and isinstance(m, _core.OnlineRegressor)
     assert m.max_points == 20 and m.mode == "cholesky" and m.n_inputs == 3
+    # The registry's own defaults (incremental_gp.h): 1,000 points, rebuilt in the background.
+    d = _core.make_regressor("incremental_gp", 3, 2, hyperparameters="given")
+    assert (d.max_points, d.refactor_lag) == (1000, 400)
+    assert (gp.IncrementalGPConfig().max_points, gp.IncrementalGPConfig().refactor_lag) == (500, 0)
     assert isinstance(_core.make_regressor("local_gp_set", 2, 1, lengthscale=0.5), gp.LocalGPSet)
     assert isinstance(_core.make_regressor("ssgpr", 2, 1, n_features=10, hyperparameters="given"), gp.SSGPR)
     # Without a given hyperparameter the registry tunes them on the first samples (test_warmup_tuning.py).

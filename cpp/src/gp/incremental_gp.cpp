@@ -523,6 +523,8 @@ namespace {
                                       detail::with_kernel_options({"max_points", "refactor_every", "refactor_lag",
                                                                    "mode", "drop", "variance_floor"}));
         IncrementalGPConfig s;
+        s.max_points = 1000;  // the registry's defaults (incremental_gp.h says why)
+        s.refactor_lag = 400;
         s.max_points = r.integer("max_points", s.max_points, 1);
         s.n_outputs = n_outputs;
         s.refactor_every = r.integer("refactor_every", s.refactor_every, 0);

@@ -408,6 +408,10 @@ TEST(IncrementalGP, IsRegisteredAsAnOnlineRegressor) {
   EXPECT_EQ(dynamic_cast<IncrementalGP&>(*make_regressor("incremental_gp", 2, 1, {{"hyperparameters", "given"}})).settings().mode,
             IncrementalGPConfig().mode);
   EXPECT_EQ(g->max_points(), 30);
+  // The registry's own defaults (incremental_gp.h): 1,000 points, rebuilt in the background.
+  const auto d = make_regressor("incremental_gp", 2, 1, {{"hyperparameters", "given"}});
+  EXPECT_EQ(dynamic_cast<IncrementalGP&>(*d).settings().max_points, 1000);
+  EXPECT_EQ(dynamic_cast<IncrementalGP&>(*d).settings().refactor_lag, 400);
   Rng rng(19);
   for (int i = 0; i < 50; ++i) {
     const Vector x = rng.uniform_vector(2, -1, 1);

@@ -104,6 +104,16 @@
 // model owns, and the updates (add, replace, remove, update, fit, refactor)
 // write the model: those need exclusive access (no other call running).
 //
+// The registry's "incremental_gp" (make_regressor; options max_points,
+// refactor_every, refactor_lag, mode, drop, variance_floor and the kernel's)
+// defaults to max_points 1000 and refactor_lag 400, not this struct's 500 and
+// 0: chosen against 500 points on the simulated pick-and-place
+// inverse-dynamics stream (tuning seeds 1-3; the README's inverse_dynamics
+// section; the tuned learner's window there is 1,000 points). At 1,000
+// points a rebuild inside an update took ~240 ms (benchmarks/
+// warmup_bench.py), so the default rebuilds in the background (lag 400:
+// inverse mode, a 2 ms period; see refactor_lag).
+//
 // Indices: slot i (0 <= i < size()) names a stored point; add() appends slot
 // size(); replace(i) keeps the new point in slot i; remove(i) moves the later
 // slots down by one. X() and Y() list the points by slot.

@@ -174,7 +174,9 @@ def make_method(name: str, cfg: InverseDynamicsConfig, n_in: int, n_out: int, ke
         return make_regressor(name, n_in, n_out, max_models=g.local_max_models, max_points_per_model=g.local_points,
                               min_closeness=g.local_min_closeness, **k)
     if name == "incremental_gp":
-        return make_regressor(name, n_in, n_out, max_points=g.window_points, **k)
+        # refactor_lag 0 (the struct's, not the registry's 400): the tuned window rebuilds inside the update,
+        # as its results were measured (the same numbers up to the drift between rebuilds).
+        return make_regressor(name, n_in, n_out, max_points=g.window_points, refactor_lag=0, **k)
     return make_regressor("ssgpr", n_in, n_out, n_features=g.ssgpr_features, seed=seed, **k)
 
 

@@ -11,7 +11,7 @@
 # at the previous code, that a blocked roll joint goes mostly unnoticed at the
 # paper's noise (also seen on the dev seeds): 240-259 stay the held-out set.
 # Table I: 20 runs per fault and noise level, and without rival recall at the
-# vision noise (the ablation); Fig. 7: 10 runs per noise level. About 60 min on
+# vision noise (the ablation); Fig. 7: 10 runs per noise level. About 75 min on
 # this project's 2-core machine with 2 workers. Then:
 #   myoctl report docs/results --out /tmp/report.html --readme README.md
 set -euo pipefail
@@ -31,6 +31,12 @@ done
 for p in blocked_joint deformed_limb; do
   $M sweep body_scheme --preset $p --set learner.rival_recall=false --seeds 20 --first-seed 240 $W \
     --out $D/${p}_no_rival_recall
+done
+# The ablation of learner.learn_beyond_thresholds on the held-out seeds (an established valid model
+# learning the samples it mispredicts beyond a threshold, as before it was chosen).
+for p in blocked_joint blocked_joint_paper_noise deformed_limb deformed_limb_paper_noise; do
+  $M sweep body_scheme --preset $p --set learner.learn_beyond_thresholds=true --seeds 20 --first-seed 240 $W \
+    --out $D/${p}_learn_beyond_thresholds
 done
 for p in fig7 fig7_paper_noise tool tool_paper_noise; do
   $M sweep body_scheme --preset $p --seeds 10 --first-seed 240 $W --out $D/$p

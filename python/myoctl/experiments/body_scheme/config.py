@@ -92,7 +92,7 @@ class LearnerConfig(Config):
     learn_beyond_thresholds: bool = setting(
         False, doc="an established valid model learns the samples it mispredicts beyond a threshold; false (chosen "
                    "on dev seeds 0-5: the tuning_learn_beyond_thresholds sweep, where a blocked roll joint at the "
-                   "paper's noise was noticed in 5 runs of 6 against 3): it does not, so the first samples of a "
+                   "paper's noise was first noticed in 5 runs of 6 against 3): it does not, so the first samples of a "
                    "body change are not absorbed before change_samples of them notice it")
     threshold_scale: float = setting(1.0, range="(0, 100]",
                                      doc="the thresholds are threshold_scale x 3 sigma of the measured noise "

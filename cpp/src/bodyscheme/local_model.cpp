@@ -80,7 +80,7 @@ LocalModel::LocalModel(int from, int to, std::vector<int> actions, int n_actions
   if (from < 0) throw_argument_error("from", "must be >= 0, got " + std::to_string(from));
   if (to < 0) throw_argument_error("to", "must be >= 0, got " + std::to_string(to));
   if (from == to) throw_argument_error("to", "equals from (" + std::to_string(from) + ")");
-  check_at_least("n_actions", n_actions, 0);
+  check_in_range("n_actions", n_actions, 0, kMaxActions);
   std::sort(actions_.begin(), actions_.end());
   for (std::size_t i = 0; i < actions_.size(); ++i) {
     if (actions_[i] < 0 || actions_[i] >= n_actions) {
@@ -421,7 +421,7 @@ std::unique_ptr<LocalModel> LocalModel::load_from(const ArchiveReader& r, const 
   const std::string what = "LocalModel '" + prefix + "'";
   const int from = static_cast<int>(r.get_int(key("from"), 0, kMaxInt));
   const int to = static_cast<int>(r.get_int(key("to"), 0, kMaxInt));
-  const int n_actions = static_cast<int>(r.get_int(key("n_actions"), 0, kMaxInt));
+  const int n_actions = static_cast<int>(r.get_int(key("n_actions"), 0, kMaxActions));
   const Index complexity = r.get_vector(key("actions"), -1).size();
   if (complexity > n_actions) r.fail("entry '" + key("actions") + "': more actions than n_actions");
   const std::vector<std::int64_t> stored = r.get_integers(key("actions"), complexity, 0, n_actions - 1);

@@ -490,6 +490,9 @@ TEST(LocalModel, ChecksItsArguments) {
   EXPECT_THROW(LocalModel(-1, 1, {}, 2, c), std::invalid_argument);
   EXPECT_THROW(LocalModel(0, 1, {2}, 2, c), std::invalid_argument);
   EXPECT_THROW(LocalModel(0, 1, {1, 1}, 2, c), std::invalid_argument);
+  // A bounded action count (a fuzzed archive with 134 million sized a 1 GB action vector: a 13 s timeout).
+  EXPECT_THROW(LocalModel(0, 1, {0}, LocalModel::kMaxActions + 1, c), std::invalid_argument);
+  EXPECT_NO_THROW(LocalModel(0, 1, {0}, LocalModel::kMaxActions, c));
   LocalModelConfig bad = c;
   bad.min_test = 16;
   try {

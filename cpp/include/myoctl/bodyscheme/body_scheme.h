@@ -86,7 +86,7 @@ namespace myoctl::bodyscheme {
 
 struct BodySchemeConfig {
   static constexpr int kMaxParts = 1024;
-  static constexpr int kMaxActions = 1024;
+  static constexpr int kMaxActions = LocalModel::kMaxActions;
   int n_parts = 2;                   // body parts = markers, 2..kMaxParts
   int n_actions = 1;                 // action signals, 1..kMaxActions
   int root = 0;                      // the part predictions are relative to

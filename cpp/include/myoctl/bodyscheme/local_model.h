@@ -132,8 +132,12 @@ struct TestError {
 
 class LocalModel {
  public:
+  // The most action signals a model takes (a loaded archive is bounded by
+  // it before its action vector is sized).
+  static constexpr int kMaxActions = 1024;
   // Parts `from` != `to` (>= 0), `actions`: distinct indices into an action
-  // vector of n_actions signals (each in [0, n_actions), sorted on return).
+  // vector of n_actions signals (0..kMaxActions; each in [0, n_actions),
+  // sorted on return).
   LocalModel(int from, int to, std::vector<int> actions, int n_actions, const LocalModelConfig& config);
 
   int from() const { return from_; }

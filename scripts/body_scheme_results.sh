@@ -2,9 +2,9 @@
 # Regenerates docs/results/body_scheme (the README's body_scheme table and
 # figures) from the code at HEAD. Seeds 240-259 are held out: the settings
 # were developed on seeds 0-2 and 100, the GP lengthscale chosen on seeds
-# 0-17 (Table I) and 0-5 (Fig. 7): the tuning_lengthscale_* sweeps below; seeds 200-219 (the held-out
-# set until the failing-run fix of stop 37 was found on its deformed-limb runs
-# 204, 207, 208, 217 and 219) and 220-239 (the held-out set at a 1 rad
+# 0-17 (Table I) and 0-5 (Fig. 7): the tuning_lengthscale_* sweeps below;
+# seeds 200-219 (the held-out set until the failing-run fix of stop 37 was
+# found on its deformed-limb runs 204, 207, 208, 217 and 219) and 220-239 (the held-out set at a 1 rad
 # lengthscale; deformed-limb seed 230 was traced) have been looked at. The
 # learner.learn_beyond_thresholds = false default was chosen on dev seeds 0-5
 # (the tuning_learn_beyond_thresholds_* sweeps below) after 240-259 had shown,

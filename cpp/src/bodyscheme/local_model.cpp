@@ -136,8 +136,8 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   // learning the region, and learns them all.
   if (scored && scored->outlier && (established_ || mostly_inliers())) return scored;
   // Nor does an established model learn a sample it mispredicts beyond the
-  // thresholds: that is either noise it already averages over or the start
-  // of a body change, and learning it would absorb the change before
+  // thresholds (unless learn_beyond_thresholds): it may be the start of a
+  // body change, and learning it would absorb the change before
   // change_samples of them in a row can notice it (a blocked roll joint
   // moves the end link's rotation by less than the outlier gate).
   if (!config_.learn_beyond_thresholds && scored && established_ && !within_thresholds(*scored)) return scored;

@@ -30,10 +30,11 @@
 //      a bent link) is frozen as it was, kept for when the body returns to
 //      the state it describes, not retrained on the changed body. An
 //      established valid model does not learn a sample it mispredicts
-//      beyond a threshold either (unless learn_beyond_thresholds): learning the first samples of a change
-//      would absorb it (a blocked roll joint at the paper's noise moved the
-//      end link's rotation by less than the outlier gate, and the model
-//      followed it) before change_samples of them in a row notice it.
+//      beyond a threshold either (unless learn_beyond_thresholds): learning
+//      the first samples of a change would absorb it (a blocked roll joint
+//      at the paper's noise moved the end link's rotation by less than the
+//      outlier gate, and the model followed it) before change_samples of
+//      them in a row notice it.
 // Validity (the paper's test, θ = 3σ): at least min_test samples in the test
 // window (an established model: min(min_test, change_samples)), the mean
 // translational error of its inliers < 3 σ_trans, the mean rotational

@@ -211,12 +211,13 @@ void bind_core(py::module_& m) {
 What make_regressor() returns for "incremental_gp", "local_gp_set", "ssgpr"
 and "lwpr" when none of their hyperparameters is given (or with
 hyperparameters="warmup"): a provisional model (the learner with the given
-options, e.g. a unit kernel) learns the first samples; a worker thread fits
-the hyperparameters (the GP family: ML-II of an ARD SE kernel; LWPR: the
-initial metric from a grid, by online nMSE) on the first
-warmup_first_samples distinct samples (default 25; LWPR 100) and builds the
-tuned learner, which replaces the provisional one warmup_first_lag samples
-later (default 25; LWPR 100); then again each time the samples double (50,
+options; the GP family's kernel, unless given, with an isotropic lengthscale
+sqrt(n_inputs), which suits standardised inputs in any dimension) learns the
+first samples; a worker thread fits the hyperparameters (the GP family: ML-II
+of an ARD SE kernel; LWPR: the initial metric from a grid, by online nMSE) on
+the first warmup_first_samples distinct samples (default 25; local_gp_set and
+LWPR 100) and builds the tuned learner, which replaces the provisional one
+warmup_first_lag samples later (default 25; local_gp_set 50, LWPR 100); then again each time the samples double (50,
 100, ... with lags 50, 100, ..., while fewer than warmup_samples); then the
 final fit, on every warmup_stride-th of the first warmup_samples x
 warmup_stride distinct samples (default 800 x 2; LWPR 400 x 5), swapped in

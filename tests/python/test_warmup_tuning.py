@@ -2,8 +2,8 @@
 hyperparameter): phases, the swap to the model tuned up front, save/load, options, threads.
 
 The C++ tests (tests/cpp/gp/test_warmup_tuning.cpp) cover the tuners, a failing tuner and that the fit is off the
-update path; the defaults against tuned learners on the inverse-dynamics streams are measured by
-benchmarks/warmup_defaults_bench.py, not asserted here."""
+update path; the defaults against tuned learners on the inverse-dynamics streams are measured by the inverse_dynamics
+experiment's defaults_* presets (scripts/inverse_dynamics_results.sh), not asserted here."""
 import threading
 
 import numpy as np
@@ -44,7 +44,9 @@ def test_swaps_at_a_fixed_sample_to_the_model_tuned_up_front(name, tmp_path):
                                                           Y[:120])["predictions"], e["predictions"]])}
     assert (m.phase, m.current, m.n_updates) == ("tuned", "tuned", 400) and m.tuning_seconds > 0
     # The provisional model's predictions up to the swap, then the tuned model's, fed every sample from the start.
-    provisional = myoctl.make_regressor(name, 3, 2, hyperparameters="given", **OPTIONS[name])
+    # (the GP family's provisional kernel: lengthscale sqrt(D) when none is given)
+    provisional = myoctl.make_regressor(name, 3, 2, hyperparameters="given", **OPTIONS[name],
+                                        **({} if name == "lwpr" else {"lengthscale": np.sqrt(3)}))
     np.testing.assert_array_equal(e["predictions"][:151], myoctl.evaluate_stream(provisional, X[:151], Y[:151])["predictions"])
     tuned = myoctl.make_regressor(name, 3, 2, hyperparameters="given", **OPTIONS[name], **m.tuned_options)
     np.testing.assert_array_equal(e["predictions"][151:], myoctl.evaluate_stream(tuned, X, Y)["predictions"][151:])

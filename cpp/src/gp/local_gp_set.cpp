@@ -245,7 +245,8 @@ namespace {
   register_regressor(
       "local_gp_set", "LocalGPSet",
       [](Index n_inputs, Index n_outputs, const RegressorOptions& o) -> std::unique_ptr<OnlineRegressor> {
-        if (auto tuned = detail::warmup_if_asked("local_gp_set", n_inputs, n_outputs, o, detail::TunedFamily::kSEKernel)) {
+        if (auto tuned = detail::warmup_if_asked("local_gp_set", n_inputs, n_outputs, o,
+                                                 detail::TunedFamily::kLocalSEKernel)) {
           return tuned;
         }
         const RegressorOptionReader r("local_gp_set", o,

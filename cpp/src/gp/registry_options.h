@@ -34,8 +34,10 @@ inline SEKernel se_kernel_from_options(Index n_inputs, const RegressorOptionRead
   return SEKernel(lengthscales, o.real("signal_var", 1.0), o.real("noise_var", 0.01));
 }
 
-// What a model's warm-up tunes (gp/warmup_tuning.h).
-enum class TunedFamily { kSEKernel, kLwpr };
+// What a model's warm-up tunes (gp/warmup_tuning.h): an SE kernel, an SE
+// kernel that also partitions the inputs into local models (LocalGPSet: its
+// first early fit waits for more samples), or LWPR's metric.
+enum class TunedFamily { kSEKernel, kLocalSEKernel, kLwpr };
 
 // The registry's warm-up (gp/warmup_tuning.h): a WarmupTunedRegressor of
 // `model` when its options ask for one (hyperparameters="warmup", the default

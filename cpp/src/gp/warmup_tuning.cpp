@@ -32,6 +32,11 @@ double mean_variance(const Matrix& Y) { return column_scales(Y).array().square()
 
 }  // namespace
 
+double provisional_lengthscale(Index n_inputs) {
+  check_at_least("n_inputs", n_inputs, 1);
+  return std::sqrt(static_cast<double>(n_inputs));
+}
+
 RegressorOptions fit_se_kernel_options(const Matrix& X, const Matrix& Y, const KernelWarmupSettings& settings,
                                        const RegressorOptions& start) {
   check_at_least("X rows", X.rows(), 2);
@@ -97,8 +102,9 @@ namespace detail {
 
 std::unique_ptr<OnlineRegressor> warmup_if_asked(const std::string& model, Index n_inputs, Index n_outputs,
                                                  const RegressorOptions& o, TunedFamily family) {
+  const bool kernel = family != TunedFamily::kLwpr;
   const std::vector<std::string> tuned =
-      family == TunedFamily::kSEKernel ? std::vector<std::string>{"lengthscale", "lengthscales", "signal_var", "noise_var"}
+      kernel ? std::vector<std::string>{"lengthscale", "lengthscales", "signal_var", "noise_var"}
                                        : std::vector<std::string>{"init_d"};
   RegressorOptions warm, rest;
   for (const auto& [key, value] : o) {
@@ -106,7 +112,7 @@ std::unique_ptr<OnlineRegressor> warmup_if_asked(const std::string& model, Index
   }
   std::vector<std::string> known{"hyperparameters", "warmup_samples", "warmup_stride", "warmup_lag",
                                  "warmup_first_samples", "warmup_first_lag"};
-  if (family == TunedFamily::kSEKernel) known.insert(known.end(), {"warmup_evaluations", "warmup_min_lengthscale"});
+  if (kernel) known.insert(known.end(), {"warmup_evaluations", "warmup_min_lengthscale"});
   const RegressorOptionReader r(model, warm, known);
   const bool any_tuned = std::any_of(tuned.begin(), tuned.end(), [&](const std::string& k) { return o.count(k) > 0; });
   const bool warmup = r.choice(
@@ -139,13 +145,21 @@ std::unique_ptr<OnlineRegressor> warmup_if_asked(const std::string& model, Index
     c.stride = 5;
     c.lag = 500;
   }
+  if (family == TunedFamily::kLocalSEKernel) {
+    // A kernel fitted on the first 25 or 50 samples partitioned the local GPs poorly for as long as it was in use:
+    // against the first early fit on 25 samples (lag 25), one on 100 (lag 50) lowered the local GPs' whole-stream
+    // nMSE over the tuned learner's on 10 of 13 stream-seed pairs (tuning seeds 1-3 of the four simulated streams,
+    // the UR10 stream), mean 1.29 -> 1.24 (the repeated-trajectory stream 1.48 -> 1.28); 200 (lag 100) was no better.
+    c.first_samples = 100;
+    c.first_lag = 50;
+  }
   c.warmup_samples = r.integer("warmup_samples", c.warmup_samples, 1);
   c.stride = r.integer("warmup_stride", c.stride, 1);
   c.lag = r.integer("warmup_lag", c.lag, 0);
   c.first_samples = r.integer("warmup_first_samples", c.first_samples, 0);
   c.first_lag = r.integer("warmup_first_lag", c.first_lag, 0);
   WarmupTuner tuner;
-  if (family == TunedFamily::kSEKernel) {
+  if (kernel) {
     if (c.warmup_samples < 2) throw_argument_error(model + ": option 'warmup_samples'", "must be >= 2 for a kernel fit");
     if (c.first_samples == 1) {
       throw_argument_error(model + ": option 'warmup_first_samples'", "must be 0 (none) or >= 2 for a kernel fit");
@@ -159,6 +173,9 @@ std::unique_ptr<OnlineRegressor> warmup_if_asked(const std::string& model, Index
       if (auto it = rest.find(key); it != rest.end()) start.insert(*it);
     }
     tuner = [s, start](const Matrix& X, const Matrix& Y) { return fit_se_kernel_options(X, Y, s, start); };
+    if (!rest.count("lengthscale") && !rest.count("lengthscales")) {
+      c.given["lengthscale"] = provisional_lengthscale(n_inputs);  // the provisional model's only: not the fit's start
+    }
   } else {
     tuner = [given = rest](const Matrix& X, const Matrix& Y) { return choose_lwpr_init_d(X, Y, given); };
   }

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "../support/scratch_path.h"
 #include "myoctl/core/errors.h"
@@ -70,6 +71,24 @@ TEST(WarmupTuning, RegistryDefaultsTuneTheGpFamilyAndLwprUnlessAHyperparameterIs
   // A given kernel with hyperparameters="warmup" is the fit's start: still tuned.
   auto start = make_regressor("ssgpr", 3, 1, {{"lengthscale", 0.5}, {"hyperparameters", std::string("warmup")}});
   EXPECT_NE(dynamic_cast<WarmupTunedRegressor*>(start.get()), nullptr);
+  // The first early fit: 25 samples (lag 25), the local GPs' 100 (lag 50), LWPR's 100 (lag 100).
+  for (const auto& [name, samples, lag] : {std::tuple{"incremental_gp", 25, 25}, std::tuple{"ssgpr", 25, 25},
+                                           std::tuple{"local_gp_set", 100, 50}, std::tuple{"lwpr", 100, 100}}) {
+    auto d = make_regressor(name, 3, 1);
+    EXPECT_EQ(as_warmup(*d).config().first_samples, samples) << name;
+    EXPECT_EQ(as_warmup(*d).config().first_lag, lag) << name;
+  }
+  // The provisional kernel: lengthscale sqrt(D) unless one is given (then it is the provisional's and the start).
+  for (const Index D : {Index{1}, Index{3}, Index{21}}) {
+    auto d = make_regressor("incremental_gp", D, 1);
+    const auto& k = dynamic_cast<const SEKernel&>(dynamic_cast<const IncrementalGP&>(as_warmup(*d).current()).kernel());
+    EXPECT_EQ(k.lengthscales(), Vector::Constant(D, std::sqrt(static_cast<double>(D)))) << D;
+  }
+  auto given_start = make_regressor("incremental_gp", 3, 1, {{"lengthscale", 0.5}, {"hyperparameters", std::string("warmup")}});
+  EXPECT_EQ(dynamic_cast<const SEKernel&>(dynamic_cast<const IncrementalGP&>(as_warmup(*given_start).current()).kernel())
+                .lengthscales(),
+            Vector::Constant(3, 0.5));
+  EXPECT_THROW(provisional_lengthscale(0), std::invalid_argument);
   // The reservoirs are not tuned (their defaults work on a standardised stream).
   EXPECT_EQ(dynamic_cast<WarmupTunedRegressor*>(make_regressor("pcesn", 3, 1).get()), nullptr);
 }
@@ -107,8 +126,10 @@ TEST(WarmupTuning, SwapsAtAFixedSampleToTheModelTunedUpFrontFedTheSameSamples) {
                            {"warmup_evaluations", std::int64_t{30}}, {"warmup_first_samples", std::int64_t{0}}};
   auto m = make_regressor("incremental_gp", 3, 1, o);
   auto& w = as_warmup(*m);
-  // The reference: the provisional model (unit kernel) for samples 0..159, then the tuned one from sample 0.
+  // The reference: the provisional model (isotropic lengthscale sqrt(3)) for samples 0..159, then the tuned one
+  // from sample 0.
   auto provisional = make_regressor("incremental_gp", 3, 1, {{"max_points", std::int64_t{120}},
+                                                             {"lengthscale", std::sqrt(3.0)},
                                                              {"hyperparameters", std::string("given")}});
   Matrix fit_X(50, 3), fit_Y(50, 1);
   for (Index i = 0; i < 50; ++i) fit_X.row(i) = s.X.row(2 * i), fit_Y.row(i) = s.Y.row(2 * i);
@@ -168,7 +189,8 @@ TEST(WarmupTuning, TwoFitsSkipRepeatsAndEachSwapGivesTheModelTunedOnItsSamples) 
     }
     return r;
   };
-  auto ref0 = make_regressor("incremental_gp", 3, 1, with(learner, {{"hyperparameters", given}}));
+  auto ref0 = make_regressor("incremental_gp", 3, 1,
+                             with(learner, {{"lengthscale", std::sqrt(3.0)}, {"hyperparameters", given}}));
   auto ref1 = fed(fit_on(10, 1), 49);
   auto ref2 = fed(fit_on(20, 3), 104);
   Vector a(1), b(1);
@@ -213,7 +235,8 @@ TEST(WarmupTuning, EarlyFitsDoubleUntilTheFinalFitAndEachSwapsInItsOwnModel) {
   };
   const std::vector<Swap> swaps{{10, fit_on(6, 1)}, {20, fit_on(12, 1)}, {40, fit_on(24, 1)}, {90, fit_on(40, 2)}};
   std::vector<std::unique_ptr<OnlineRegressor>> refs;
-  refs.push_back(make_regressor("incremental_gp", 3, 1, with(learner, {{"hyperparameters", std::string("given")}})));
+  refs.push_back(make_regressor("incremental_gp", 3, 1,
+                                with(learner, {{"lengthscale", std::sqrt(3.0)}, {"hyperparameters", std::string("given")}})));
   for (const Swap& sw : swaps) {
     refs.push_back(make_regressor("incremental_gp", 3, 1,
                                   with(with(learner, sw.kernel), {{"hyperparameters", std::string("given")}})));

@@ -16,7 +16,8 @@
 //
 //   the warm-up's samples  every sample is learned by the model predicting
 //                          now (at first the provisional model: the learner
-//                          with the given options, e.g. a unit kernel) and
+//                          with the given options; gp/warmup_tuning.h has
+//                          the GP family's provisional kernel) and
 //                          kept, except one whose x equals the previous
 //                          sample's bit for bit (a robot at rest: its repeats
 //                          carry nothing to fit; the UR10 recording starts

@@ -20,11 +20,13 @@
 //                    2,500 leaves twice the time, and moved the nMSE of
 //                    six learner-stream pairs on tuning seeds 1-2 by at
 //                    most 4 %)
-//   warmup_first_samples  W1, int >= 0, default 25 / 100: the first early
-//                    fit's samples (all of the first W1 distinct ones; 0: no
-//                    early fit); the early fits double (2 W1, 4 W1, ... < W)
-//   warmup_first_lag L1, int >= 0, default 25 / 100: samples from the start
-//                    of the first early fit to its swap; doubles with them
+//   warmup_first_samples  W1, int >= 0, default 25 (local_gp_set 100) / 100:
+//                    the first early fit's samples (all of the first W1
+//                    distinct ones; 0: no early fit); the early fits double
+//                    (2 W1, 4 W1, ... < W)
+//   warmup_first_lag L1, int >= 0, default 25 (local_gp_set 50) / 100:
+//                    samples from the start of the first early fit to its
+//                    swap; doubles with them
 // The GP family's schedule and SSGPR's 300 frequencies were chosen on
 // tuning seeds 1-3 of the simulated inverse-dynamics streams and on the
 // UR10 stream (issue 17; seeds 100-109 are the held-out results): against
@@ -34,7 +36,8 @@
 // than 800 (0.099 against 0.059 nMSE from the first sample, sim rhythmic).
 // GP family (tuned: the SE kernel "lengthscales", "signal_var", "noise_var";
 // a given "lengthscale(s)"/"signal_var"/"noise_var" with hyperparameters =
-// "warmup" is the fit's start and the provisional model's kernel):
+// "warmup" is the fit's start and the provisional model's kernel; without a
+// given lengthscale the provisional model's is provisional_lengthscale(D)):
 //   warmup_evaluations      int >= 1, default 100: ML-II objective evaluations
 //   warmup_min_lengthscale  > 0, default 0.3: the lower bound of every
 //                           lengthscale, in units of that input's standard
@@ -57,6 +60,17 @@ struct KernelWarmupSettings {
   int max_evaluations = 100;     // >= 1
   double min_lengthscale = 0.3;  // > 0, x the input's standard deviation
 };
+
+// The provisional model's isotropic lengthscale when none is given: sqrt(D)
+// for D inputs. Why: on a standardised stream two inputs are about sqrt(2 D)
+// apart, so a unit lengthscale makes every kernel value between distinct
+// samples about e^-D (the model predicts the prior mean everywhere but at the
+// samples themselves), while sqrt(D) keeps it about e^-1 in any dimension.
+// Issue 17: on the 21-input simulated repeated-trajectory stream (tuning
+// seed 1) the first 50 samples under the unit kernel made 0.0048 of the
+// 0.0061 by which SSGPR's default whole-stream nMSE exceeded the tuned one's
+// (1.31x); with sqrt(D) 1.09x.
+double provisional_lengthscale(Index n_inputs);
 
 // ML-II fit of an SE kernel (one ARD kernel shared by the outputs) to X (W x
 // D), Y (W x M), one start: lengthscales 3 x the input's standard deviation

@@ -3,7 +3,8 @@
 
 ``make_regressor(name, n_inputs, n_outputs)`` of the GP family and LWPR tunes its hyperparameters on a worker
 thread (core/warmup_tuned_regressor.h): the GP family's early fits on the first 25, 50, ..., 400 distinct
-samples, each swapped in as many samples after it starts, then a fit on every 2nd of the first 1,600, swapped in
+samples (local_gp_set: 100, 200, 400), each swapped in as many samples after it starts (local_gp_set: half as
+many), then a fit on every 2nd of the first 1,600, swapped in
 2,500 samples later (LWPR: 100 and 200, then every 5th of 2,000, 500 later). At a control rate the fits finish
 within those lags, so no update waits; replayed as fast as possible, the update of a swap waits for the whole
 fit.

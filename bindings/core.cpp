@@ -217,9 +217,9 @@ first samples; a worker thread fits the hyperparameters (the GP family: ML-II
 of an ARD SE kernel; LWPR: the initial metric from a grid, by online nMSE) on
 the first warmup_first_samples distinct samples (default 25; local_gp_set and
 LWPR 100) and builds the tuned learner, which replaces the provisional one
-warmup_first_lag samples later (default 25; local_gp_set 50, LWPR 100); then again each time the samples double (50,
-100, ... with lags 50, 100, ..., while fewer than warmup_samples); then the
-final fit, on every warmup_stride-th of the first warmup_samples x
+warmup_first_lag samples later (default 25; local_gp_set 50, LWPR 100); then
+again each time the samples double (2x, 4x, ... the first's, the lag
+doubling with them, while fewer than warmup_samples); then the final fit, on every warmup_stride-th of the first warmup_samples x
 warmup_stride distinct samples (default 800 x 2; LWPR 400 x 5), swapped in
 warmup_lag samples later (default 2500; LWPR 500). Distinct: a sample whose x
 repeats the previous one (a robot at rest) is learned but not kept for the

@@ -148,9 +148,9 @@ def test_registry_defaults_run_beside_the_tuned_learners(tmp_path):
     for name in ("local_gp_set", "incremental_gp", "ssgpr", "lwpr"):
         d = m[f"{name}_default"]
         assert d["nmse_over_tuned"] == pytest.approx(d["nmse"] / m[name]["nmse"])
-        # 1,200 samples: the early fits swapped in (GP family: 25, 50, ..., 400 samples; LWPR: 100, 200), the final
-        # one (GP family: 1,600 distinct samples; LWPR: 2,000) not yet
-        assert r["timing"][f"{name}_default"]["warmup"]["stage"] == (2 if name == "lwpr" else 5)
+        # 1,200 samples: the early fits swapped in (GP family: 25, 50, ..., 400 samples; the local GPs: 100, 200,
+        # 400; LWPR: 100, 200), the final one (GP family: 1,600 distinct samples; LWPR: 2,000) not yet
+        assert r["timing"][f"{name}_default"]["warmup"]["stage"] == {"lwpr": 2, "local_gp_set": 3}.get(name, 5)
         assert r["timing"][f"{name}_default"]["warmup"]["phase"] == "warming up"
         assert d["tuned_options"] and "tuned_options" not in m[name]
     assert "warmup" not in r["timing"]["pcesn_default"] and "nmse_over_tuned" in m["pcesn_default"]

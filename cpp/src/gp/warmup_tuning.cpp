@@ -105,7 +105,7 @@ std::unique_ptr<OnlineRegressor> warmup_if_asked(const std::string& model, Index
   const bool kernel = family != TunedFamily::kLwpr;
   const std::vector<std::string> tuned =
       kernel ? std::vector<std::string>{"lengthscale", "lengthscales", "signal_var", "noise_var"}
-                                       : std::vector<std::string>{"init_d"};
+             : std::vector<std::string>{"init_d"};
   RegressorOptions warm, rest;
   for (const auto& [key, value] : o) {
     (key == "hyperparameters" || key.rfind("warmup_", 0) == 0 ? warm : rest)[key] = value;

@@ -62,8 +62,8 @@ struct KernelWarmupSettings {
 };
 
 // The provisional model's isotropic lengthscale when none is given: sqrt(D)
-// for D inputs. Why: on a standardised stream two inputs are about sqrt(2 D)
-// apart, so a unit lengthscale makes every kernel value between distinct
+// for D inputs. Why: on a standardised stream the inputs of two samples are
+// about sqrt(2 D) apart, so a unit lengthscale makes every kernel value between distinct
 // samples about e^-D (the model predicts the prior mean everywhere but at the
 // samples themselves), while sqrt(D) keeps it about e^-1 in any dimension.
 // Issue 17: on the 21-input simulated repeated-trajectory stream (tuning

@@ -69,6 +69,18 @@ std::string joined_algorithm_names() {
   return out;
 }
 
+// The algorithm of that name, looked up among the valid enumerators:
+// nlopt_algorithm_from_string returns -1 for an unknown name, which is no
+// value of the enum (loading it is undefined behaviour: clang's UBSan stops
+// there).
+nlopt_algorithm algorithm_named(const std::string& name) {
+  for (int a = 0; a < NLOPT_NUM_ALGORITHMS; ++a) {
+    const char* s = nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(a));
+    if (s != nullptr && name == s) return static_cast<nlopt_algorithm>(a);
+  }
+  throw_argument_error("algorithm", "unknown NLopt algorithm '" + name + "'; known: " + joined_algorithm_names());
+}
+
 }  // namespace
 
 std::vector<std::string> BoundedMinimizer::algorithm_names() {
@@ -94,11 +106,7 @@ BoundedMinimizer::BoundedMinimizer(const VectorRef& lower, const VectorRef& uppe
   check_non_negative("max_seconds", config.max_seconds);
   check_non_negative("ftol_rel", config.ftol_rel);
   check_non_negative("xtol_rel", config.xtol_rel);
-  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(config.algorithm.c_str());
-  if (static_cast<int>(algorithm) < 0) {
-    throw_argument_error("algorithm", "unknown NLopt algorithm '" + config.algorithm + "'; known: " +
-                                          joined_algorithm_names());
-  }
+  const nlopt_algorithm algorithm = algorithm_named(config.algorithm);
   const bool global = config.algorithm[0] == 'G';
   if (global && !(lower.allFinite() && upper.allFinite())) {
     throw_argument_error("lower", "global algorithm " + config.algorithm + " needs finite bounds");

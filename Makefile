@@ -12,9 +12,9 @@
 #   make fuzz       build fuzz/ with clang + libFuzzer + ASan/UBSan in build-fuzz/,
 #                   seed it with one archive of every class, fuzz for
 #                   FUZZ_SECONDS; fails on any finding
-#   make test-sanitize-core  the GoogleTest suites of core, gp, reservoir, ds and bodyscheme
-#                   against the same ASan + UBSan library (build-fuzz/): the
-#                   part of make test-sanitize that fits in CI
+#   make test-sanitize-cpp  every GoogleTest suite against the same ASan + UBSan
+#                   library (build-fuzz/): the part of make test-sanitize
+#                   that fits in CI
 SHELL := /bin/bash
 PYTHON ?= python3
 VENV := .venv
@@ -31,7 +31,7 @@ FUZZ_BUILD := build-fuzz
 FUZZ_SECONDS ?= 60
 
 .PHONY: all demo test deps venv configure build deb deb-test fuzz clean
-.PHONY: test-sanitize test-sanitize-core
+.PHONY: test-sanitize test-sanitize-cpp
 
 all: build
 
@@ -115,21 +115,31 @@ fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
 # they drive (IncrementalGP's update paths, the Arnoldi iteration, the
 # reservoir's scaling, PCESN's PCA layer, the warm-up fit of every registered
 # learner) runs in the suite's shorter tests as well. The last two were in one
-# shard, 114 s against the other's 67 s.
-SANITIZE_CORE_SKIP := IncrementalGP.MatchesExactGPAfterTwentyThousandUpdatesAtFiveHundredPoints:$\
+# shard, 114 s against the other's 67 s. The GL backend tests need a process
+# that has not rendered yet (one backend per process, vision/gl_context.h):
+# they run after the shards, each in a process of its own, and must not skip.
+SANITIZE_CPP_SKIP := IncrementalGP.MatchesExactGPAfterTwentyThousandUpdatesAtFiveHundredPoints:$\
   SpectralRadius.ArnoldiMatchesDenseEigenvaluesOnVariedMatrices:$\
   EchoStateNetwork.ReservoirHasTheRequestedSpectralRadius:$\
   PCESN.PcaLayerLowersTheOnlineErrorOnCorrelatedInputs:$\
   WarmupTuning.TunedDefaultsBeatUnitDefaultsOnAStreamWhereTheKernelMatters
-test-sanitize-core: deps $(FUZZ_BUILD)/CMakeCache.txt
-	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target myoctl_sanitized_core_tests
+SANITIZE_CPP_OWN_PROCESS := VisionOffscreenRenderer.EglAndOsMesaGiveTheSameImage:$\
+  VisionOffscreenRenderer.NoBackendErrorNamesEveryBackendTried:$\
+  VisionOffscreenRenderer.ASecondBackendInOneProcessIsRefusedClearly
+SANITIZED_TESTS = MYOCTL_MODELS_DIR=$(CURDIR)/models $(FUZZ_BUILD)/fuzz/myoctl_sanitized_tests --gtest_brief=1
+test-sanitize-cpp: deps $(FUZZ_BUILD)/CMakeCache.txt
+	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target myoctl_sanitized_tests
 	@rc=0; pids=(); for i in $$(seq 0 $$(($(JOBS) - 1))); do \
-	  GTEST_TOTAL_SHARDS=$(JOBS) GTEST_SHARD_INDEX=$$i $(FUZZ_BUILD)/fuzz/myoctl_sanitized_core_tests --gtest_brief=1 \
-	    --gtest_filter=-$(SANITIZE_CORE_SKIP) \
-	    > $(FUZZ_BUILD)/sanitized_core_shard$$i.log 2>&1 & pids+=($$!); done; \
+	  GTEST_TOTAL_SHARDS=$(JOBS) GTEST_SHARD_INDEX=$$i $(SANITIZED_TESTS) \
+	    --gtest_filter=-$(SANITIZE_CPP_SKIP):$(SANITIZE_CPP_OWN_PROCESS) \
+	    > $(FUZZ_BUILD)/sanitized_shard$$i.log 2>&1 & pids+=($$!); done; \
 	for i in $${!pids[@]}; do \
-	  if wait $${pids[$$i]}; then echo "shard $$i: $$(grep -h 'PASSED' $(FUZZ_BUILD)/sanitized_core_shard$$i.log)"; \
-	  else rc=1; cat $(FUZZ_BUILD)/sanitized_core_shard$$i.log; fi; done; \
+	  if wait $${pids[$$i]}; then echo "shard $$i: $$(grep -h 'PASSED' $(FUZZ_BUILD)/sanitized_shard$$i.log)"; \
+	  else rc=1; cat $(FUZZ_BUILD)/sanitized_shard$$i.log; fi; done; \
+	for t in $$(echo '$(SANITIZE_CPP_OWN_PROCESS)' | tr ':' ' '); do \
+	  if $(SANITIZED_TESTS) --gtest_filter=$$t > $(FUZZ_BUILD)/sanitized_own.log 2>&1 \
+	     && ! grep -q 'Skipped' $(FUZZ_BUILD)/sanitized_own.log; then echo "$$t: passed in its own process"; \
+	  else rc=1; cat $(FUZZ_BUILD)/sanitized_own.log; fi; done; \
 	exit $$rc
 
 clean:

@@ -9,7 +9,7 @@
 option(MYOCTL_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (make test-sanitize)" OFF)
 
 # The sanitizers' settings, also used by the sanitized core tests of the fuzz
-# build (fuzz/CMakeLists.txt, make test-sanitize-core).
+# build (fuzz/CMakeLists.txt, make test-sanitize-cpp).
 set(MYOCTL_SANITIZER_DIR ${PROJECT_SOURCE_DIR}/tests/sanitizers)
 # ASAN_OPTIONS, for every test:
 #   detect_leaks=0             leaks are checked in the GoogleTest run only
@@ -37,7 +37,7 @@ if(MYOCTL_SANITIZE)
   # build's (fuzz/CMakeLists.txt).
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     message(FATAL_ERROR "MYOCTL_SANITIZE needs GCC, got ${CMAKE_CXX_COMPILER_ID} "
-                        "(clang: make fuzz / make test-sanitize-core)")
+                        "(clang: make fuzz / make test-sanitize-cpp)")
   endif()
   set(MYOCTL_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
       -fno-omit-frame-pointer -O1 -g1)

@@ -1,19 +1,6 @@
 # libmyoctl: one shared library, one source list per area (no globbing).
-set(MYOCTL_SIM_SOURCES
-  src/sim/command_delay.cpp
-  src/sim/configuration_check.cpp
-  src/sim/custom_fields.cpp
-  src/sim/faults.cpp
-  src/sim/model_files.cpp
-  src/sim/mujoco_handles.cpp
-  src/sim/joint_pid.cpp
-  src/sim/pam.cpp
-  src/sim/plant.cpp
-  src/sim/plant_description.cpp
-  src/sim/sensor_noise.cpp
-  src/sim/site_kinematics.cpp
-)
 include(src/core/sources.cmake)
+include(src/sim/sources.cmake)
 include(src/gp/sources.cmake)
 include(src/reservoir/sources.cmake)
 include(src/vision/sources.cmake)

@@ -1,11 +1,12 @@
 # libFuzzer targets (issue 13), built by -DMYOCTL_BUILD_FUZZERS=ON with clang
 # (`make fuzz` configures build-fuzz/ and runs them); never installed.
 #
-# Only the areas that save and load archives (core, gp, reservoir, ds,
+# The areas that save and load archives (core, gp, reservoir, ds,
 # bodyscheme) are compiled here, instrumented with AddressSanitizer,
 # UndefinedBehaviorSanitizer and libFuzzer's coverage, into a static library
-# of their own: the fuzz build does not compile the sim, vision (but for its
-# Pose) and control areas, so it stays a few minutes on two cores.
+# of their own; the sim, vision and control areas, which archive nothing, into
+# a second one with the sanitizers only, for the sanitized GoogleTest run
+# (`make test-sanitize-cpp`), built after the fuzzers' library.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "MYOCTL_BUILD_FUZZERS needs clang and libFuzzer (Debian: clang, libclang-rt-14-dev): "
                       "configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
@@ -47,29 +48,46 @@ target_link_libraries(fuzz_archive_load PRIVATE myoctl_fuzz_models)
 add_executable(fuzz_archive_seeds fuzz_archive_seeds.cpp)
 target_link_libraries(fuzz_archive_seeds PRIVATE myoctl_fuzz_models)
 
-# The GoogleTest suites of the same areas (core, gp, reservoir, ds, bodyscheme), linked
-# against the same instrumented library: the C++ half of `make test-sanitize`
-# that fits in CI (`make test-sanitize-core`; the whole suite, with sim,
-# vision, control and Python, is `make test-sanitize`). Leak checking is on.
+# The sim, vision (but its Pose, above) and control areas: the rest of the
+# library, with the main build's third-party libraries.
+include(${PROJECT_SOURCE_DIR}/cpp/src/sim/sources.cmake)
+include(${PROJECT_SOURCE_DIR}/cpp/src/vision/sources.cmake)
+include(${PROJECT_SOURCE_DIR}/cpp/src/control/sources.cmake)
+set(MYOCTL_SANITIZED_REST_SOURCES ${MYOCTL_SIM_SOURCES} ${MYOCTL_VISION_SOURCES} ${MYOCTL_CONTROL_SOURCES})
+list(REMOVE_ITEM MYOCTL_SANITIZED_REST_SOURCES src/vision/pose.cpp)
+list(TRANSFORM MYOCTL_SANITIZED_REST_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/cpp/)
+add_library(myoctl_sanitized_rest STATIC ${MYOCTL_SANITIZED_REST_SOURCES})
+target_compile_definitions(myoctl_sanitized_rest PRIVATE MYOCTL_MODELS_RELDIR="${MYOCTL_MODELS_RELDIR}")
+target_compile_options(myoctl_sanitized_rest PRIVATE -gline-tables-only)
+target_link_libraries(myoctl_sanitized_rest
+  PUBLIC myoctl_fuzz_models mujoco::mujoco
+  PRIVATE ${OpenCV_LIBS} apriltag::apriltag PkgConfig::EGL PkgConfig::OSMESA ${CMAKE_DL_LIBS})
+
+# Every GoogleTest suite, linked against the two instrumented libraries: the
+# C++ half of `make test-sanitize` that fits in CI (`make test-sanitize-cpp`;
+# the whole suite, with the Python tests through sanitized bindings, is `make
+# test-sanitize`). Leak checking is on.
 find_package(GTest REQUIRED)
 set(MYOCTL_CPP_TESTS)
 set(MYOCTL_TEST_SOURCES_ONLY ON)
-include(${PROJECT_SOURCE_DIR}/tests/cpp/core/tests.cmake)
-include(${PROJECT_SOURCE_DIR}/tests/cpp/gp/tests.cmake)
-include(${PROJECT_SOURCE_DIR}/tests/cpp/reservoir/tests.cmake)
-include(${PROJECT_SOURCE_DIR}/tests/cpp/ds/tests.cmake)
-include(${PROJECT_SOURCE_DIR}/tests/cpp/bodyscheme/tests.cmake)
+foreach(area core sim gp reservoir control vision bodyscheme ds)
+  include(${PROJECT_SOURCE_DIR}/tests/cpp/${area}/tests.cmake)
+endforeach()
 list(TRANSFORM MYOCTL_CPP_TESTS PREPEND ${PROJECT_SOURCE_DIR}/tests/)
-add_executable(myoctl_sanitized_core_tests ${MYOCTL_CPP_TESTS}
+add_executable(myoctl_sanitized_tests ${MYOCTL_CPP_TESTS}
   ${PROJECT_SOURCE_DIR}/tests/cpp/support/count_allocations.cpp
   ${PROJECT_SOURCE_DIR}/tests/cpp/support/sanitizer_options.cpp)
-target_compile_definitions(myoctl_sanitized_core_tests PRIVATE
+target_compile_definitions(myoctl_sanitized_tests PRIVATE
   MYOCTL_ASAN_DEFAULT_OPTIONS="${MYOCTL_GTEST_ASAN_OPTIONS}"
   MYOCTL_LSAN_DEFAULT_OPTIONS="${MYOCTL_GTEST_LSAN_OPTIONS}"
   MYOCTL_UBSAN_DEFAULT_OPTIONS="${MYOCTL_UBSAN_OPTIONS}")
 # Line tables only, as the library (17 % faster to compile than -g here);
 # -O1, not -O0: at -O0 the suite ran over five times slower.
-target_compile_options(myoctl_sanitized_core_tests PRIVATE -O1 -gline-tables-only)
+target_compile_options(myoctl_sanitized_tests PRIVATE -O1 -gline-tables-only)
 include(${PROJECT_SOURCE_DIR}/cmake/test_precompiled_headers.cmake)
-myoctl_precompile_test_headers(myoctl_sanitized_core_tests)
-target_link_libraries(myoctl_sanitized_core_tests PRIVATE myoctl_fuzz_models GTest::gtest_main)
+myoctl_precompile_test_headers(myoctl_sanitized_tests)
+target_link_libraries(myoctl_sanitized_tests PRIVATE myoctl_sanitized_rest GTest::gtest_main)
+# As libmyoctl: the GL libraries are opened at run time (vision/gl_library.cpp;
+# they are linked for their headers), and one linked into the program would
+# put EGL in the global symbol scope, where the OSMesa backend refuses it.
+target_link_options(myoctl_sanitized_tests PRIVATE -Wl,--as-needed)

@@ -1,5 +1,5 @@
 # GoogleTest sources of the core area, relative to tests/ (also built under
-# ASan + UBSan by fuzz/CMakeLists.txt: make test-sanitize-core).
+# ASan + UBSan by fuzz/CMakeLists.txt: make test-sanitize-cpp).
 list(APPEND MYOCTL_CPP_TESTS
   cpp/core/test_archive.cpp
   cpp/core/test_archive_corruption.cpp

@@ -1,5 +1,5 @@
 # GoogleTest sources of the gp area, relative to tests/ (also built under
-# ASan + UBSan by fuzz/CMakeLists.txt: make test-sanitize-core).
+# ASan + UBSan by fuzz/CMakeLists.txt: make test-sanitize-cpp).
 list(APPEND MYOCTL_CPP_TESTS
   cpp/gp/test_gaussian_process.cpp
   cpp/gp/test_hyperparameters.cpp

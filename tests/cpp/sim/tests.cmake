@@ -1,4 +1,5 @@
-# GoogleTest sources of the sim area, relative to tests/.
+# GoogleTest sources of the sim area, relative to tests/ (also built under
+# ASan + UBSan by fuzz/CMakeLists.txt: make test-sanitize-cpp).
 list(APPEND MYOCTL_CPP_TESTS
   cpp/sim/test_configuration_check.cpp
   cpp/sim/test_faults.cpp

@@ -22,7 +22,7 @@ inline void count_free(const volatile void* p) {
 }  // namespace
 
 #if MYOCTL_TEST_UNDER_ASAN
-// Under AddressSanitizer (make test-sanitize, make test-sanitize-core) the sanitizer owns malloc:
+// Under AddressSanitizer (make test-sanitize, make test-sanitize-cpp) the sanitizer owns malloc:
 // replacing it here would hand glibc blocks to ASan's free. ASan calls this
 // weak hook on every allocation it serves (malloc, new, realloc, aligned).
 extern "C" void __sanitizer_malloc_hook(const volatile void*, std::size_t) { count(); }

@@ -13,8 +13,10 @@
 #                   seed it with one archive of every class, fuzz for
 #                   FUZZ_SECONDS; fails on any finding
 #   make test-sanitize-cpp  every GoogleTest suite against the same ASan + UBSan
-#                   library (build-fuzz/): the part of make test-sanitize
-#                   that fits in CI
+#                   library (build-fuzz/)
+#   make test-sanitize-properties  the property tests through that library's
+#                   bindings: with the one above, the part of make
+#                   test-sanitize that fits in CI
 SHELL := /bin/bash
 PYTHON ?= python3
 VENV := .venv
@@ -31,7 +33,7 @@ FUZZ_BUILD := build-fuzz
 FUZZ_SECONDS ?= 60
 
 .PHONY: all demo test deps venv configure build deb deb-test fuzz clean
-.PHONY: test-sanitize test-sanitize-cpp
+.PHONY: test-sanitize test-sanitize-cpp test-sanitize-properties
 
 all: build
 
@@ -97,9 +99,12 @@ deb-test: deb
 # The corpus in $(FUZZ_BUILD)/fuzz/corpus grows across runs; the seeds are
 # rewritten each time (current format). A finding leaves its input in
 # $(FUZZ_BUILD)/fuzz/ (crash-*, leak-*, oom-*, timeout-*) and fails the target.
-$(FUZZ_BUILD)/CMakeCache.txt: | deps
+# The same build holds the sanitized bindings (MYOCTL_FUZZ_PYTHON).
+$(FUZZ_BUILD)/CMakeCache.txt: $(VENV)/.stamp | deps
 	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DMYOCTL_BUILD_FUZZERS=ON
+	  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DMYOCTL_BUILD_FUZZERS=ON \
+	  -DMYOCTL_FUZZ_PYTHON=ON -DPython_EXECUTABLE=$(abspath $(VPY)) \
+	  -Dpybind11_DIR=$$($(VPY) -m pybind11 --cmakedir)
 
 fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
 	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz_archive_load fuzz_archive_seeds
@@ -141,6 +146,14 @@ test-sanitize-cpp: deps $(FUZZ_BUILD)/CMakeCache.txt
 	     && ! grep -q 'Skipped' $(FUZZ_BUILD)/sanitized_own.log; then echo "$$t: passed in its own process"; \
 	  else rc=1; cat $(FUZZ_BUILD)/sanitized_own.log; fi; done; \
 	exit $$rc
+
+# The property-based tests (tests/python/test_properties.py: every bound entry
+# point, 25 examples each) through the same library's bindings, in an
+# unsanitized CPython that preloads clang's ASan runtime
+# ($(FUZZ_BUILD)/sanitized_python.env, written by fuzz/CMakeLists.txt).
+test-sanitize-properties: $(FUZZ_BUILD)/CMakeCache.txt
+	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target myoctl_sanitized_core
+	env $$(cat $(FUZZ_BUILD)/sanitized_python.env) $(VPY) -m pytest -q -p no:cacheprovider tests/python/test_properties.py
 
 clean:
 	rm -rf $(BUILD) $(FUZZ_BUILD) $(SANITIZE_BUILD) $(VENV) results

@@ -22,17 +22,7 @@ print(sysconfig.get_path('platlib', scheme, vars={'base': '', 'platbase': ''}).l
   set(MYOCTL_PYTHON_DIR ${MYOCTL_PYTHON_INSTALL_DIR})
 endif()
 
-set(MYOCTL_BINDING_SOURCES
-  module.cpp
-  core.cpp
-  sim.cpp
-)
-include(gp_sources.cmake)
-include(reservoir_sources.cmake)
-include(control_sources.cmake)
-include(vision_sources.cmake)
-include(bodyscheme_sources.cmake)
-include(ds_sources.cmake)
+include(sources.cmake)
 
 pybind11_add_module(_core ${MYOCTL_BINDING_SOURCES})
 target_link_libraries(_core PRIVATE myoctl::myoctl)

@@ -91,3 +91,48 @@ target_link_libraries(myoctl_sanitized_tests PRIVATE myoctl_sanitized_rest GTest
 # they are linked for their headers), and one linked into the program would
 # put EGL in the global symbol scope, where the OSMesa backend refuses it.
 target_link_options(myoctl_sanitized_tests PRIVATE -Wl,--as-needed)
+
+# The bindings against the same two libraries: myoctl._core under ASan +
+# UBSan, for the property tests of every bound entry point
+# (`make test-sanitize-cpp` runs them after the GoogleTest suites). Configured
+# when the fuzz build is given a Python with pybind11 (the Makefile does).
+# Like the GCC build's (cmake/sanitizers.cmake), the module leaves its
+# sanitizer symbols to the runtime that the tests preload into an
+# unsanitized CPython (clang's shared one here).
+option(MYOCTL_FUZZ_PYTHON "Build the sanitized bindings in the fuzz build (needs pybind11)" OFF)
+if(MYOCTL_FUZZ_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+  set_target_properties(myoctl_fuzz_models myoctl_sanitized_rest PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  include(${PROJECT_SOURCE_DIR}/bindings/sources.cmake)
+  list(TRANSFORM MYOCTL_BINDING_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/bindings/)
+  # NO_EXTRAS: no LTO and no stripping (the reports need the line tables).
+  pybind11_add_module(myoctl_sanitized_core MODULE NO_EXTRAS ${MYOCTL_BINDING_SOURCES})
+  target_link_libraries(myoctl_sanitized_core PRIVATE myoctl_sanitized_rest)
+  target_compile_options(myoctl_sanitized_core PRIVATE -O1 -gline-tables-only)
+  set_target_properties(myoctl_sanitized_core PROPERTIES OUTPUT_NAME _core
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/myoctl)
+  add_custom_target(myoctl_sanitized_python_tree
+    COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/python/myoctl ${PROJECT_BINARY_DIR}/python/myoctl
+    COMMENT "Assembling the sanitized Python package in the fuzz build tree")
+  add_dependencies(myoctl_sanitized_core myoctl_sanitized_python_tree)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libclang_rt.asan-x86_64.so
+    OUTPUT_VARIABLE MYOCTL_CLANG_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+    OUTPUT_VARIABLE MYOCTL_CLANG_STDCXX_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+  get_filename_component(MYOCTL_CLANG_STDCXX_RUNTIME "${MYOCTL_CLANG_STDCXX_RUNTIME}" REALPATH)
+  if(NOT EXISTS "${MYOCTL_CLANG_ASAN_RUNTIME}" OR NOT EXISTS "${MYOCTL_CLANG_STDCXX_RUNTIME}")
+    message(FATAL_ERROR "MYOCTL_FUZZ_PYTHON: no ASan runtime ('${MYOCTL_CLANG_ASAN_RUNTIME}') or libstdc++ "
+                        "('${MYOCTL_CLANG_STDCXX_RUNTIME}') from ${CMAKE_CXX_COMPILER}")
+  endif()
+  # The environment of the sanitized pytest run, one VAR=value per line, for
+  # the Makefile (`env $(cat ...)`): as MYOCTL_SANITIZE_ENV with clang's runtime.
+  file(WRITE ${PROJECT_BINARY_DIR}/sanitized_python.env
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python\n"
+    "MYOCTL_MODELS_DIR=${PROJECT_SOURCE_DIR}/models\n"
+    "LD_PRELOAD=${MYOCTL_CLANG_ASAN_RUNTIME}:${MYOCTL_CLANG_STDCXX_RUNTIME}\n"
+    "ASAN_OPTIONS=${MYOCTL_ASAN_OPTIONS}\n"
+    "UBSAN_OPTIONS=${MYOCTL_UBSAN_OPTIONS}\n"
+    "MYOCTL_SANITIZE=1\n")
+endif()

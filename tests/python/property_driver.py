@@ -410,8 +410,13 @@ def _local_trained():
     scheme = _bs_trained()
     return scheme.model(scheme.structure()[0].model)
 
+_SMALL_REGRESSOR = {"esn": {"n_units": 40}, "pcesn": {"n_units": 40}}
+
 FACTORIES = {
-    _core.OnlineRegressor: [lambda n=n: _fitted(_core.make_regressor(n, 2, 1))
+    # The reservoirs at 40 units, not the default 600: the interface is the
+    # same, and a 600-unit reservoir's spectral radius took 5 s per example
+    # under clang's sanitizers (354 s of the sanitized property run's 494 s).
+    _core.OnlineRegressor: [lambda n=n: _fitted(_core.make_regressor(n, 2, 1, **_SMALL_REGRESSOR.get(n, {})))
                             for n in _core.registered_regressors()]
                            + [lambda: _core.make_regressor("incremental_gp", 3, 2)],
     _core.Prediction: [lambda: _fitted(_core.make_regressor("incremental_gp", 2, 1)).predict(np.zeros(2))],

@@ -33,7 +33,7 @@ FUZZ_BUILD := build-fuzz
 FUZZ_SECONDS ?= 60
 
 .PHONY: all demo test deps venv configure build deb deb-test fuzz clean
-.PHONY: test-sanitize test-sanitize-cpp test-sanitize-properties
+.PHONY: test-sanitize test-sanitize-cpp test-sanitize-properties fuzz-and-properties
 
 all: build
 
@@ -106,12 +106,14 @@ $(FUZZ_BUILD)/CMakeCache.txt: $(VENV)/.stamp | deps
 	  -DMYOCTL_FUZZ_PYTHON=ON -DPython_EXECUTABLE=$(abspath $(VPY)) \
 	  -Dpybind11_DIR=$$($(VPY) -m pybind11 --cmakedir)
 
-fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
-	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz_archive_load fuzz_archive_seeds
-	rm -rf $(FUZZ_BUILD)/fuzz/seeds && mkdir -p $(FUZZ_BUILD)/fuzz/corpus
-	$(FUZZ_BUILD)/fuzz/fuzz_archive_seeds $(FUZZ_BUILD)/fuzz/seeds
-	$(FUZZ_BUILD)/fuzz/fuzz_archive_load -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2560 \
+FUZZ_TARGETS := fuzz_archive_load fuzz_archive_seeds
+FUZZ_RUN = rm -rf $(FUZZ_BUILD)/fuzz/seeds && mkdir -p $(FUZZ_BUILD)/fuzz/corpus \
+	&& $(FUZZ_BUILD)/fuzz/fuzz_archive_seeds $(FUZZ_BUILD)/fuzz/seeds \
+	&& $(FUZZ_BUILD)/fuzz/fuzz_archive_load -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2560 \
 	  -print_final_stats=1 -artifact_prefix=$(FUZZ_BUILD)/fuzz/ $(FUZZ_BUILD)/fuzz/corpus $(FUZZ_BUILD)/fuzz/seeds
+fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
+	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target $(FUZZ_TARGETS)
+	$(FUZZ_RUN)
 
 # JOBS shards of the one binary in parallel (gtest sharding); each shard's
 # log is printed when it fails. Five long numerical checks are left to
@@ -151,9 +153,21 @@ test-sanitize-cpp: deps $(FUZZ_BUILD)/CMakeCache.txt
 # point, 25 examples each) through the same library's bindings, in an
 # unsanitized CPython that preloads clang's ASan runtime
 # ($(FUZZ_BUILD)/sanitized_python.env, written by fuzz/CMakeLists.txt).
+SANITIZED_PROPERTIES_RUN = env $$(cat $(FUZZ_BUILD)/sanitized_python.env) \
+	$(VPY) -m pytest -q -p no:cacheprovider tests/python/test_properties.py
 test-sanitize-properties: $(FUZZ_BUILD)/CMakeCache.txt
 	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target myoctl_sanitized_core
-	env $$(cat $(FUZZ_BUILD)/sanitized_python.env) $(VPY) -m pytest -q -p no:cacheprovider tests/python/test_properties.py
+	$(SANITIZED_PROPERTIES_RUN)
+
+# CI: the two above after one build, side by side (the fuzzer and the
+# property tests' children each keep one core busy); the fuzzer's output is
+# kept in $(FUZZ_BUILD)/fuzz.log and printed after. Fails when either does.
+fuzz-and-properties: deps $(FUZZ_BUILD)/CMakeCache.txt
+	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target myoctl_sanitized_core $(FUZZ_TARGETS)
+	@($(FUZZ_RUN)) > $(FUZZ_BUILD)/fuzz.log 2>&1 & fuzz=$$!; \
+	$(SANITIZED_PROPERTIES_RUN); properties=$$?; \
+	wait $$fuzz; fuzzed=$$?; echo "--- make fuzz (exit status $$fuzzed):"; cat $(FUZZ_BUILD)/fuzz.log; \
+	[ $$properties -eq 0 ] && [ $$fuzzed -eq 0 ]
 
 clean:
 	rm -rf $(BUILD) $(FUZZ_BUILD) $(SANITIZE_BUILD) $(VENV) results

@@ -301,8 +301,8 @@ n_inputs, n_outputs : int
     LWPR tune their hyperparameters on their first samples unless one is
     given (``hyperparameters="given"`` to keep the defaults):
     ``warmup_samples``, ``warmup_stride``, ``warmup_lag``, ``warmup_first_samples``, ``warmup_first_lag``, and for the GP family
-    ``warmup_evaluations``, ``warmup_min_lengthscale`` (see
-    WarmupTunedRegressor).
+    ``warmup_evaluations``, ``warmup_min_lengthscale``,
+    ``warmup_early_max_lengthscale`` (see WarmupTunedRegressor).
 
 Returns
 -------

@@ -43,6 +43,9 @@ RegressorOptions fit_se_kernel_options(const Matrix& X, const Matrix& Y, const K
   check_shape("Y", Y, X.rows(), -1);
   check_at_least("max_evaluations", settings.max_evaluations, 1);
   check_positive("min_lengthscale", settings.min_lengthscale);
+  if (!(settings.max_lengthscale > settings.min_lengthscale) || !std::isfinite(settings.max_lengthscale)) {
+    throw_argument_error("max_lengthscale", "must be finite and > min_lengthscale");
+  }
   const Index D = X.cols();
   const Vector scale = column_scales(X);
   const double var = mean_variance(Y);
@@ -63,7 +66,7 @@ RegressorOptions fit_se_kernel_options(const Matrix& X, const Matrix& Y, const K
   fit.upper.resize(D + 2);
   // In the kernel's parameter order (se_kernel.h): signal variance, lengthscales, noise variance.
   fit.lower << 1e-3 * var, settings.min_lengthscale * scale, 1e-4 * var;
-  fit.upper << 1e3 * var, 1e3 * scale, 1e3 * var;
+  fit.upper << 1e3 * var, settings.max_lengthscale * scale, 1e3 * var;
   // The start inside the bounds (a given start may lie outside).
   signal = std::clamp(signal, fit.lower[0], fit.upper[0]);
   lengthscales = lengthscales.cwiseMax(fit.lower.segment(1, D)).cwiseMin(fit.upper.segment(1, D));
@@ -112,7 +115,9 @@ std::unique_ptr<OnlineRegressor> warmup_if_asked(const std::string& model, Index
   }
   std::vector<std::string> known{"hyperparameters", "warmup_samples", "warmup_stride", "warmup_lag",
                                  "warmup_first_samples", "warmup_first_lag"};
-  if (kernel) known.insert(known.end(), {"warmup_evaluations", "warmup_min_lengthscale"});
+  if (kernel) {
+    known.insert(known.end(), {"warmup_evaluations", "warmup_min_lengthscale", "warmup_early_max_lengthscale"});
+  }
   const RegressorOptionReader r(model, warm, known);
   const bool any_tuned = std::any_of(tuned.begin(), tuned.end(), [&](const std::string& k) { return o.count(k) > 0; });
   const bool warmup = r.choice(
@@ -168,11 +173,31 @@ std::unique_ptr<OnlineRegressor> warmup_if_asked(const std::string& model, Index
     s.max_evaluations = static_cast<int>(r.integer("warmup_evaluations", s.max_evaluations, 1));
     s.min_lengthscale = r.real("warmup_min_lengthscale", s.min_lengthscale);
     check_positive(model + ": option 'warmup_min_lengthscale'", s.min_lengthscale);
+    // The local GPs' early fits bound every lengthscale at 10 x the input's standard deviation: a fit on the first
+    // few hundred samples of a trajectory pruned inputs that had not varied on their own yet (on tuning seed 1 of
+    // the repeated-trajectory stream, the fit on 400 samples put 8 of 21 lengthscales at the 1000 x bound, among
+    // them three the fit on 800 found relevant: 0.9-1.6), and the partition, which measures closeness with the
+    // kernel, then merged regions those inputs tell apart. Bounded, the local GPs' whole-stream nMSE over the tuned
+    // learner's fell on 7 of 10 tuning stream-seed pairs (seeds 1-5 of the repeated stream 1.30 -> 1.25 on average,
+    // pick-and-place seeds 1-2 1.92 -> 1.47, rhythmic seed 1 1.30 -> 1.21, random seed 1 0.99 -> 1.00, UR10 seed 1
+    // 0.88 -> 0.86; 3 x was worse than no bound on two, 30 x between). The windowed GP and
+    // SSGPR, which partition nothing, keep the final fit's bound.
+    const double early_max = r.real("warmup_early_max_lengthscale",
+                                    family == TunedFamily::kLocalSEKernel ? 10.0 : s.max_lengthscale);
+    if (!(early_max > s.min_lengthscale) || !std::isfinite(early_max)) {
+      throw_argument_error(model + ": option 'warmup_early_max_lengthscale'",
+                           "must be finite and > warmup_min_lengthscale");
+    }
     RegressorOptions start;  // the kernel options given: the fit's start
     for (const std::string& key : tuned) {
       if (auto it = rest.find(key); it != rest.end()) start.insert(*it);
     }
-    tuner = [s, start](const Matrix& X, const Matrix& Y) { return fit_se_kernel_options(X, Y, s, start); };
+    // An early fit has fewer rows than the final one's W.
+    tuner = [s, start, early_max, W = c.warmup_samples](const Matrix& X, const Matrix& Y) {
+      KernelWarmupSettings fit_settings = s;
+      if (X.rows() < W) fit_settings.max_lengthscale = early_max;
+      return fit_se_kernel_options(X, Y, fit_settings, start);
+    };
     if (!rest.count("lengthscale") && !rest.count("lengthscales")) {
       c.given["lengthscale"] = provisional_lengthscale(n_inputs);  // the provisional model's only: not the fit's start
     }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -93,6 +94,54 @@ TEST(WarmupTuning, RegistryDefaultsTuneTheGpFamilyAndLwprUnlessAHyperparameterIs
   EXPECT_EQ(dynamic_cast<WarmupTunedRegressor*>(make_regressor("pcesn", 3, 1).get()), nullptr);
 }
 
+// Population standard deviation of column j of the first n rows (the tuner's unit of lengthscale).
+double column_sd(const Matrix& X, Index n, Index j) {
+  const auto c = X.col(j).head(n).array();
+  return std::sqrt((c - c.mean()).square().mean());
+}
+
+TEST(WarmupTuning, TheLengthscaleUpperBoundIsASetting) {
+  const Stream s = make_stream(60, 4);
+  const RegressorOptions free = fit_se_kernel_options(s.X, s.Y, {40, 0.3});
+  const RegressorOptions bounded = fit_se_kernel_options(s.X, s.Y, {40, 0.3, 5.0});
+  const auto& lf = std::get<std::vector<double>>(free.at("lengthscales"));
+  const auto& lb = std::get<std::vector<double>>(bounded.at("lengthscales"));
+  const double sd2 = column_sd(s.X, 60, 2);
+  EXPECT_GT(lf[2], 20.0 * sd2);  // x2 is irrelevant: unbounded, the fit lets it go
+  for (Index j = 0; j < 3; ++j) EXPECT_LE(lb[j], 5.0 * column_sd(s.X, 60, j) * (1 + 1e-12)) << j;
+  for (const double bad : {0.3, 0.1, std::numeric_limits<double>::infinity()}) {
+    try {
+      fit_se_kernel_options(s.X, s.Y, {40, 0.3, bad});
+      ADD_FAILURE() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("max_lengthscale"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The local GPs' early fits bound every lengthscale at 10 standard deviations, their final fit and the other
+// learners' early fits at 1000: an early fit with x2 irrelevant lets x2 go beyond 10 only in the latter.
+TEST(WarmupTuning, TheLocalGpsEarlyFitsKeepEveryInputInView) {
+  const Stream s = make_stream(200, 3);
+  const RegressorOptions o{{"warmup_first_samples", std::int64_t{40}}, {"warmup_first_lag", std::int64_t{10}},
+                           {"warmup_samples", std::int64_t{80}}, {"warmup_stride", std::int64_t{1}},
+                           {"warmup_lag", std::int64_t{10}}, {"warmup_evaluations", std::int64_t{40}}};
+  const auto x2_after = [&](const char* name, const RegressorOptions& options, int stage) {
+    auto m = make_regressor(name, 3, 1, options);
+    auto& w = as_warmup(*m);
+    for (Index t = 0; t < s.X.rows() && w.stage() < stage; ++t) m->update(s.X.row(t).transpose(), s.Y.row(t).transpose());
+    EXPECT_EQ(w.stage(), stage) << name;
+    return std::get<std::vector<double>>(w.tuned_options().at("lengthscales"))[2];
+  };
+  const double early_sd = column_sd(s.X, 40, 2), final_sd = column_sd(s.X, 80, 2);
+  EXPECT_LE(x2_after("local_gp_set", o, 1), 10.0 * early_sd * (1 + 1e-12));
+  EXPECT_GT(x2_after("incremental_gp", o, 1), 10.0 * early_sd);
+  EXPECT_GT(x2_after("local_gp_set", o, 2), 10.0 * final_sd);
+  // Given, it is the early fits' bound of any learner.
+  EXPECT_LE(x2_after("incremental_gp", with(o, {{"warmup_early_max_lengthscale", 10.0}}), 1),
+            10.0 * early_sd * (1 + 1e-12));
+}
+
 TEST(WarmupTuning, BadOptionsNameTheOption) {
   const auto message = [](const RegressorOptions& o) {
     try {
@@ -110,6 +159,7 @@ TEST(WarmupTuning, BadOptionsNameTheOption) {
   EXPECT_NE(message({{"warmup_first_samples", std::int64_t{1}}}).find("'warmup_first_samples'"), std::string::npos);
   EXPECT_NE(message({{"warmup_first_lag", std::int64_t{-2}}}).find("'warmup_first_lag'"), std::string::npos);
   EXPECT_NE(message({{"warmup_min_lengthscale", 0.0}}).find("'warmup_min_lengthscale'"), std::string::npos);
+  EXPECT_NE(message({{"warmup_early_max_lengthscale", 0.2}}).find("'warmup_early_max_lengthscale'"), std::string::npos);
   EXPECT_NE(message({{"warmup_typo", 1.0}}).find("warmup_typo"), std::string::npos);
   EXPECT_NE(message({{"lengthscale", 1.0}, {"warmup_samples", std::int64_t{50}}}).find("hyperparameters=\"warmup\""),
             std::string::npos);

@@ -41,7 +41,13 @@
 //   warmup_evaluations      int >= 1, default 100: ML-II objective evaluations
 //   warmup_min_lengthscale  > 0, default 0.3: the lower bound of every
 //                           lengthscale, in units of that input's standard
-//                           deviation over the warm-up samples
+//                           deviation over the warm-up samples (the upper
+//                           bound: 1000)
+//   warmup_early_max_lengthscale  finite, > warmup_min_lengthscale, default
+//                           10 for local_gp_set, 1000 for the others: the
+//                           upper bound of every lengthscale in the early
+//                           fits, in the same units (warmup_tuning.cpp has
+//                           why the local GPs' is lower)
 // LWPR (tuned: "init_d", from kLwprInitDGrid by the online nMSE of the
 // warm-up samples, predicted then learned; the grid is in units of
 // 1 / input variance: it assumes inputs of similar scale, as a standardised
@@ -59,6 +65,7 @@ namespace myoctl::gp {
 struct KernelWarmupSettings {
   int max_evaluations = 100;     // >= 1
   double min_lengthscale = 0.3;  // > 0, x the input's standard deviation
+  double max_lengthscale = 1000.0;  // finite, > min_lengthscale, x the input's standard deviation
 };
 
 // The provisional model's isotropic lengthscale when none is given: sqrt(D)

@@ -5,8 +5,9 @@
 # bodyscheme) are compiled here, instrumented with AddressSanitizer,
 # UndefinedBehaviorSanitizer and libFuzzer's coverage, into a static library
 # of their own; the sim, vision and control areas, which archive nothing, into
-# a second one with the sanitizers only, for the sanitized GoogleTest run
-# (`make test-sanitize-cpp`), built after the fuzzers' library.
+# a second one with the sanitizers only; the sanitized GoogleTest suites
+# (`make test-sanitize-cpp`) and bindings (`make test-sanitize-properties`)
+# link both.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "MYOCTL_BUILD_FUZZERS needs clang and libFuzzer (Debian: clang, libclang-rt-14-dev): "
                       "configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
@@ -94,7 +95,7 @@ target_link_options(myoctl_sanitized_tests PRIVATE -Wl,--as-needed)
 
 # The bindings against the same two libraries: myoctl._core under ASan +
 # UBSan, for the property tests of every bound entry point
-# (`make test-sanitize-cpp` runs them after the GoogleTest suites). Configured
+# (`make test-sanitize-properties`). Configured
 # when the fuzz build is given a Python with pybind11 (the Makefile does).
 # Like the GCC build's (cmake/sanitizers.cmake), the module leaves its
 # sanitizer symbols to the runtime that the tests preload into an

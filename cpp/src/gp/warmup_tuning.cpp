@@ -30,6 +30,11 @@ Vector column_scales(const Matrix& A) {
 
 double mean_variance(const Matrix& Y) { return column_scales(Y).array().square().mean(); }
 
+// An upper lengthscale bound (x the input's standard deviation) must be finite and above the lower one.
+void check_max_lengthscale(const std::string& name, double max, const std::string& min_name, double min) {
+  if (!(max > min) || !std::isfinite(max)) throw_argument_error(name, "must be finite and > " + min_name);
+}
+
 }  // namespace
 
 double provisional_lengthscale(Index n_inputs) {
@@ -43,9 +48,7 @@ RegressorOptions fit_se_kernel_options(const Matrix& X, const Matrix& Y, const K
   check_shape("Y", Y, X.rows(), -1);
   check_at_least("max_evaluations", settings.max_evaluations, 1);
   check_positive("min_lengthscale", settings.min_lengthscale);
-  if (!(settings.max_lengthscale > settings.min_lengthscale) || !std::isfinite(settings.max_lengthscale)) {
-    throw_argument_error("max_lengthscale", "must be finite and > min_lengthscale");
-  }
+  check_max_lengthscale("max_lengthscale", settings.max_lengthscale, "min_lengthscale", settings.min_lengthscale);
   const Index D = X.cols();
   const Vector scale = column_scales(X);
   const double var = mean_variance(Y);
@@ -180,19 +183,17 @@ std::unique_ptr<OnlineRegressor> warmup_if_asked(const std::string& model, Index
     // kernel, then merged regions those inputs tell apart. Bounded, the local GPs' whole-stream nMSE over the tuned
     // learner's fell on 7 of 10 tuning stream-seed pairs (seeds 1-5 of the repeated stream 1.30 -> 1.25 on average,
     // pick-and-place seeds 1-2 1.92 -> 1.47, rhythmic seed 1 1.30 -> 1.21, random seed 1 0.99 -> 1.00, UR10 seed 1
-    // 0.88 -> 0.86; 3 x was worse than no bound on two, 30 x between). The windowed GP and
-    // SSGPR, which partition nothing, keep the final fit's bound.
+    // 0.88 -> 0.86; 3 x was worse than no bound on two, 30 x between). The windowed GP and SSGPR, which partition
+    // nothing, keep the final fit's bound.
     const double early_max = r.real("warmup_early_max_lengthscale",
                                     family == TunedFamily::kLocalSEKernel ? 10.0 : s.max_lengthscale);
-    if (!(early_max > s.min_lengthscale) || !std::isfinite(early_max)) {
-      throw_argument_error(model + ": option 'warmup_early_max_lengthscale'",
-                           "must be finite and > warmup_min_lengthscale");
-    }
+    check_max_lengthscale(model + ": option 'warmup_early_max_lengthscale'", early_max, "warmup_min_lengthscale",
+                          s.min_lengthscale);
     RegressorOptions start;  // the kernel options given: the fit's start
     for (const std::string& key : tuned) {
       if (auto it = rest.find(key); it != rest.end()) start.insert(*it);
     }
-    // An early fit has fewer rows than the final one's W.
+    // An early fit has fewer rows than the final one's W (WarmupTunedConfig: early fits on 2^k W1 < W samples).
     tuner = [s, start, early_max, W = c.warmup_samples](const Matrix& X, const Matrix& Y) {
       KernelWarmupSettings fit_settings = s;
       if (X.rows() < W) fit_settings.max_lengthscale = early_max;

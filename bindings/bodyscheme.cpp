@@ -90,6 +90,8 @@ void bind_configs(py::module_& m) {
                      ">= 1: this many samples in a row beyond the thresholds make a model invalid at once")
       .def_readwrite("learn_beyond_thresholds", &LocalModelConfig::learn_beyond_thresholds,
                      "whether an established valid model learns a sample it mispredicts beyond a threshold")
+      .def_readwrite("drop_contradicted", &LocalModelConfig::drop_contradicted,
+                     "whether a young model that mispredicts drops the training sample the others contradict most")
       .def_property_readonly("threshold_translation", &LocalModelConfig::threshold_translation, "3 sigma_translation, m")
       .def_property_readonly("threshold_rotation", &LocalModelConfig::threshold_rotation, "3 sigma_rotation, rad")
       .def("validate", &LocalModelConfig::validate, "ValueError naming the first field out of range.");

@@ -63,6 +63,17 @@ def test_config_rejects_bad_values_by_key():
         with_overrides(bs.BASE, {"robot.babble_range": 0})
 
 
+def test_the_learner_settings_reach_the_local_models():
+    run = importlib.import_module("myoctl.experiments.body_scheme.run")
+    noise = {"sigma_translation_m": 0.002, "sigma_rotation_rad": 0.01}
+    for flag in (False, True):
+        cfg = with_overrides(bs.BASE, {"learner.drop_contradicted": flag, "learner.learn_beyond_thresholds": flag})
+        local = run.scheme_config(cfg, 7, 6, noise, start_empty=True).local
+        assert local.drop_contradicted is flag
+        assert local.learn_beyond_thresholds is flag
+        assert local.threshold_translation == pytest.approx(0.006)
+
+
 def test_the_six_dof_arm_learns_its_chain_from_scratch():
     """manipulator6_markers, nothing wrong: from the pool of every marker pair at complexity <= 1
     (147 local models) the structure found is the true kinematic chain."""

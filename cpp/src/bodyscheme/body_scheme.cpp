@@ -16,8 +16,9 @@ namespace myoctl::bodyscheme {
 namespace {
 
 constexpr const char* kArchiveType = "BodyScheme";
-// 2: LocalModelConfig::learn_beyond_thresholds (local_model.cpp).
-constexpr std::uint32_t kArchiveVersion = 2;
+// 2: LocalModelConfig::learn_beyond_thresholds (local_model.cpp). 3:
+// LocalModelConfig::drop_contradicted.
+constexpr std::uint32_t kArchiveVersion = 3;
 constexpr std::int64_t kMaxInt = std::numeric_limits<int>::max();
 
 Vector integers(const std::vector<int>& v) {

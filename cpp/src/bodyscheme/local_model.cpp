@@ -32,8 +32,9 @@ namespace {
 
 constexpr const char* kArchiveType = "LocalModel";
 // 2: LocalModelConfig::learn_beyond_thresholds (version 1 archives load with it
-// true, the behaviour they were written with).
-constexpr std::uint32_t kArchiveVersion = 2;
+// true, the behaviour they were written with). 3: drop_contradicted (older
+// archives load with it false).
+constexpr std::uint32_t kArchiveVersion = 3;
 constexpr std::int64_t kMaxInt = std::numeric_limits<int>::max();
 // A rotational error is an angle in [0, π] (rounding allowed for).
 constexpr double kMaxAngle = 3.14159265358979323846 + 1e-9;
@@ -51,6 +52,7 @@ void LocalModelConfig::save_to(ArchiveWriter& w, const std::string& prefix) cons
   w.put(prefix + "min_inlier_fraction", min_inlier_fraction);
   w.put(prefix + "change_samples", static_cast<std::int64_t>(change_samples));
   w.put(prefix + "learn_beyond_thresholds", static_cast<std::int64_t>(learn_beyond_thresholds ? 1 : 0));
+  w.put(prefix + "drop_contradicted", static_cast<std::int64_t>(drop_contradicted ? 1 : 0));
 }
 
 LocalModelConfig LocalModelConfig::load_from(const ArchiveReader& r, const std::string& prefix) {
@@ -67,6 +69,8 @@ LocalModelConfig LocalModelConfig::load_from(const ArchiveReader& r, const std::
   // Archives of type version 1 (both LocalModel's and BodyScheme's) predate
   // the setting and learnt every sample.
   c.learn_beyond_thresholds = r.type_version() >= 2 ? r.get_bool(prefix + "learn_beyond_thresholds") : true;
+  // Version 3 (LocalModel's and BodyScheme's) added it; older models kept every sample.
+  c.drop_contradicted = r.type_version() >= 3 ? r.get_bool(prefix + "drop_contradicted") : false;
   r.construct("LocalModelConfig '" + prefix + "'", [&] {
     c.validate();
     return 0;
@@ -143,6 +147,14 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   if (!config_.learn_beyond_thresholds && scored && established_ && !within_thresholds(*scored)) return scored;
   push_training(a, z);
   refit();
+  // A young model that mispredicts learns what it mispredicts, flipped tag
+  // poses among it; kept in its window, a flip spoils every later
+  // prediction (a bent link's new model at the vision core's noise, with
+  // 3 flips among 29 samples, mispredicted its own training samples by
+  // 15-19 mm, beyond the gate, and never became valid). With
+  // drop_contradicted, the sample its window's others contradict most
+  // leaves the window.
+  if (config_.drop_contradicted && !established_ && !mostly_inliers()) drop_most_contradicted_sample();
   return scored;
 }
 
@@ -202,7 +214,32 @@ void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool 
     refit();
   };
   std::vector<char> keep(n, 1);  // the samples the fits learn from
-  if (score_leave_one_out && n >= 2) {
+  if (score_leave_one_out && n >= 2 && config_.drop_contradicted) {
+    // The sample the others contradict most leaves the fit, one at a time
+    // (a flip biases every fit it is in, so "keep the inliers of the fit to
+    // all" can keep almost nothing: a bent link's new model kept 1 of its 7
+    // seed samples and took 30 more samples to become valid); at most a
+    // third of the window, beyond which it is not the model of these parts.
+    // Then each sample is scored: the kept ones leave-one-out, the dropped
+    // ones by the fit to the kept ones.
+    fit_on([](std::size_t) { return true; });
+    std::vector<std::size_t> kept(n);
+    for (std::size_t k = 0; k < n; ++k) kept[k] = k;
+    for (std::size_t dropped = 0; 3 * (dropped + 1) <= n; ++dropped) {
+      const int worst = most_contradicted_sample();
+      if (worst < 0) break;
+      keep[kept[static_cast<std::size_t>(worst)]] = 0;
+      kept.erase(kept.begin() + worst);
+      fit_on([&](std::size_t k) { return keep[k] != 0; });
+    }
+    std::vector<SampleError> scores(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!keep[k]) scores[k] = score(sample(k).first, sample(k).second);
+    }
+    score_kept_leave_one_out(keep, samples, first, scores);
+    for (const SampleError& s : scores) record(s);
+    seed_scores_ = static_cast<int>(n);
+  } else if (score_leave_one_out && n >= 2) {
     // Each sample predicted by the model fitted to the others: an
     // out-of-sample test error for every sample of the window at once. An
     // outlier among the others (a flipped tag pose) would bias every fit it
@@ -242,8 +279,18 @@ void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool 
 void LocalModel::score_kept_leave_one_out(const std::vector<char>& keep,
                                           const std::vector<std::pair<Vector, Pose>>& samples, std::size_t first,
                                           std::vector<SampleError>& scores) const {
-  // The model is fitted to the kept samples (train_, in order). Left out of
-  // the fit, kept sample i would be predicted as
+  const std::vector<LeaveOneOut> predicted = leave_one_out_predictions();
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    if (!keep[k]) continue;
+    scores[k] = score_prediction(predicted[i].pose, samples[first + k].second);
+    ++i;
+  }
+}
+
+std::vector<LocalModel::LeaveOneOut> LocalModel::leave_one_out_predictions() const {
+  // The model is fitted to train_. Left out of the fit, training sample i
+  // would be predicted as
   //   m₋ᵢ + g_i(z − m₋ᵢ 1) = m₋ᵢ + g_i(z − m 1) + (m − m₋ᵢ) g_i(1),
   // with m the window mean, m₋ᵢ the others' mean and g_i the GP's
   // leave-one-out mean (linear in the targets; GaussianProcess::
@@ -252,7 +299,13 @@ void LocalModel::score_kept_leave_one_out(const std::vector<char>& keep,
   // others'), as in the GP's standard leave-one-out (R&W §5.4.2).
   const Index n = static_cast<Index>(train_.size());
   Matrix loo(n, 12), loo_ones(n, 12);
+  // Per-component predictive variances; a rigid link's prediction, the
+  // others' mean, varies with the noise alone.
+  Vector var_r = Vector::Constant(n, config_.sigma_rotation * config_.sigma_rotation / 3.0);
+  Vector var_t = Vector::Constant(n, config_.sigma_translation * config_.sigma_translation / 3.0);
   if (complexity() > 0) {
+    var_r = rotation_gp_->leave_one_out_variances();
+    var_t = translation_gp_->leave_one_out_variances();
     Matrix R(n, 10), T(n, 4);
     for (Index i = 0; i < n; ++i) {
       const auto residual = (train_[static_cast<std::size_t>(i)].z - mean_).eval();
@@ -266,16 +319,51 @@ void LocalModel::score_kept_leave_one_out(const std::vector<char>& keep,
     loo.setZero();
     loo_ones.setZero();
   }
-  Index i = 0;
-  for (std::size_t k = 0; k < keep.size(); ++k) {
-    if (!keep[k]) continue;
+  std::vector<LeaveOneOut> out;
+  out.reserve(static_cast<std::size_t>(n));
+  for (Index i = 0; i < n; ++i) {
     const auto& z = train_[static_cast<std::size_t>(i)].z;
     const Eigen::Matrix<double, 12, 1> others_mean = (static_cast<double>(n) * mean_ - z) / static_cast<double>(n - 1);
-    const Eigen::Matrix<double, 12, 1> predicted =
-        others_mean + loo.row(i).transpose() + (mean_ - others_mean).cwiseProduct(loo_ones.row(i).transpose());
-    scores[k] = score_prediction(from_components(predicted), samples[first + k].second);
-    ++i;
+    out.push_back({from_components(others_mean + loo.row(i).transpose() +
+                                   (mean_ - others_mean).cwiseProduct(loo_ones.row(i).transpose())),
+                   var_r(i), var_t(i)});
   }
+  return out;
+}
+
+int LocalModel::most_contradicted_sample() const {
+  if (static_cast<int>(train_.size()) < std::max(config_.min_test, 3)) return -1;
+  const std::vector<LeaveOneOut> predicted = leave_one_out_predictions();
+  // How far beyond what the others' fit allows each sample is (> 1: they
+  // contradict it): the outlier gate plus 3 of the prediction's own RMS
+  // errors, so a sample where the others are far (extrapolation: a region
+  // the model has not seen yet) is not mistaken for a flipped pose. RMS of
+  // 3 translation components of variance v: sqrt(3 v); of the rotation
+  // angle from 9 matrix components of variance v: sqrt(9 v / 2), since
+  // |R(θ) − I|_F ≈ √2 θ.
+  const double gate_t = config_.outlier_factor * config_.threshold_translation();
+  const double gate_r = config_.outlier_factor * config_.threshold_rotation();
+  int worst = -1;
+  double worst_ratio = 1.0;
+  for (std::size_t i = 0; i < train_.size(); ++i) {
+    const LeaveOneOut& p = predicted[i];
+    const TransformError e = transform_error(p.pose, from_components(train_[i].z));
+    const double allow_t = gate_t + 3.0 * std::sqrt(3.0 * p.variance_translation);
+    const double allow_r = gate_r + 3.0 * std::sqrt(4.5 * p.variance_rotation);
+    const double ratio = std::max(e.translation / allow_t, e.rotation / allow_r);
+    if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      worst = static_cast<int>(i);
+    }
+  }
+  return worst;
+}
+
+void LocalModel::drop_most_contradicted_sample() {
+  const int worst = most_contradicted_sample();
+  if (worst < 0) return;
+  train_.erase(train_.begin() + worst);
+  refit();
 }
 
 void LocalModel::push_training(const VectorRef& a, const Pose& z) {

@@ -102,6 +102,13 @@ Matrix GaussianProcess::leave_one_out_means(const MatrixRef& T) const {
   return T - (Kinv_T.array().colwise() / inv_diag.array()).matrix();
 }
 
+Vector GaussianProcess::leave_one_out_variances() const {
+  require_fitted("leave_one_out_variances");
+  if (n_ < 2) throw StateError("GaussianProcess.leave_one_out_variances: needs a fit to at least 2 points");
+  const Matrix L_inv = L_.triangularView<Eigen::Lower>().solve(Matrix::Identity(n_, n_));
+  return L_inv.colwise().squaredNorm().transpose().cwiseInverse();
+}
+
 Matrix GaussianProcess::predict_mean_batch(const MatrixRef& Xq) const {
   require_fitted("predict_mean_batch");
   check_shape("X", Xq, -1, X_.cols());

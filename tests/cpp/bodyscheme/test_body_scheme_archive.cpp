@@ -224,6 +224,25 @@ TEST(LocalModelArchive, LearnBeyondThresholdsRoundTripsAndAVersion1ArchiveLearnt
                   .learn_beyond_thresholds);
 }
 
+TEST(LocalModelArchive, DropContradictedRoundTripsAndAVersion2ArchiveKeptEverySample) {
+  for (const bool drop : {false, true}) {
+    LocalModelConfig c;
+    c.drop_contradicted = drop;
+    const test::ScratchFile file("drop_contradicted.bin");
+    LocalModel(0, 1, {0}, 1, c).save(file.path());
+    EXPECT_EQ(LocalModel::load(file.path())->config().drop_contradicted, drop);
+  }
+  // A version 2 archive predates the setting: its models kept every sample.
+  const test::ScratchFile file("config_v2.bin");
+  ArchiveWriter w("LocalModelConfigTest", 2);
+  LocalModelConfig c;
+  c.drop_contradicted = true;
+  c.save_to(w, "c.");
+  w.save(file.path());
+  EXPECT_FALSE(LocalModelConfig::load_from(ArchiveReader(file.path(), "LocalModelConfigTest", 3), "c.")
+                   .drop_contradicted);
+}
+
 TEST(LocalModelArchive, AnUntrainedModelRoundTripsAndAnotherClassIsRejected) {
   const LocalModel original(0, 3, {}, 4, LocalModelConfig());
   const test::ScratchFile file("untrained.bin");

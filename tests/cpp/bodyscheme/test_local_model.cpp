@@ -453,6 +453,50 @@ TEST(LocalModel, AYoungModelThatPredictsItsDataDoesNotLearnAFlippedTag) {
   EXPECT_EQ(young.n_train(), 2);
 }
 
+TEST(LocalModel, AYoungModelThatMispredictsDropsTheFlipsItLearntWithDropContradicted) {
+  // A new model of a link at a small noise (the vision core's), learning
+  // from its first sample with flipped tag poses among them: while it
+  // mispredicts most of its test window it learns every sample, the flips
+  // too. Kept, they spoil its fit and it stays invalid; dropped as the
+  // samples their window contradicts most, it becomes valid.
+  LocalModelConfig c = noisy_config();
+  c.sigma_translation = 0.0015;
+  c.sigma_rotation = 0.005;
+  auto chain = noisy_chain();
+  chain.position_noise = 0.0003;
+  chain.rotation_noise = 0.001;
+  const auto run = [&](bool drop, int* spoilt, int* n_train) {
+    LocalModelConfig cc = c;
+    cc.drop_contradicted = drop;
+    LocalModel m(1, 2, {1}, 2, cc);
+    Rng rng(11);
+    for (int t = 0; t < 32; ++t) {
+      chain.flipped = (t == 3 || t == 7 || t == 12 || t == 20) ? 1.0 : 0.0;
+      feed(m, chain, rng, 1);
+    }
+    chain.flipped = 0.0;
+    // Flips left in the training window: its fit mispredicts the exact
+    // transform beyond the threshold somewhere.
+    Rng probe_rng(12);
+    double worst = 0;
+    for (int k = 0; k < 30; ++k) {
+      const Vector q = probe_rng.uniform_vector(2, -1.0, 1.0);
+      const auto exact = chain.poses(q);
+      worst = std::max(worst, m.error(q, relative_transform(exact[1], exact[2])).translation);
+    }
+    *spoilt = worst > m.config().threshold_translation();
+    *n_train = m.n_train();
+    return m.valid();
+  };
+  int spoilt = 0, n_train = 0;
+  EXPECT_FALSE(run(false, &spoilt, &n_train));  // 4 flips among its 30: inliers 0.67
+  EXPECT_EQ(spoilt, 1);
+  EXPECT_EQ(n_train, 30);
+  EXPECT_TRUE(run(true, &spoilt, &n_train));  // valid from the 25th sample on
+  EXPECT_EQ(spoilt, 0);
+  EXPECT_EQ(n_train, 28);  // the 32 samples but the 4 flips
+}
+
 TEST(LocalModel, IsEstablishedOnlyOnceValidOnAFullTestWindow) {
   // Valid on its first min_test samples, a model of a revolute link has seen
   // little of the joint's range: a sample it mispredicts there is learnt,

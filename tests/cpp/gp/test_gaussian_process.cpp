@@ -83,6 +83,31 @@ TEST(GaussianProcess, LeaveOneOutMeansEqualRefitsWithoutEachPoint) {
   EXPECT_THROW((void)one.leave_one_out_means(d.Y.topRows(1)), StateError);
 }
 
+TEST(GaussianProcess, LeaveOneOutVariancesEqualRefitsWithoutEachPointPlusTheNoise) {
+  const Data d = make_data(20, 3, 1, 6);
+  const SEKernel k = kernel3();
+  GaussianProcess gp(k);
+  gp.fit(d.X, d.Y);
+  const Vector var = gp.leave_one_out_variances();
+  ASSERT_EQ(var.size(), 20);
+  for (Index i = 0; i < 20; ++i) {
+    Matrix X_others(19, 3), Y_others(19, 1);
+    for (Index j = 0, r = 0; j < 20; ++j) {
+      if (j == i) continue;
+      X_others.row(r) = d.X.row(j);
+      Y_others.row(r++) = d.Y.row(j);
+    }
+    GaussianProcess refit(k);
+    refit.fit(X_others, Y_others);
+    // predict() gives the latent variance; an observation adds the noise.
+    EXPECT_NEAR(var(i), refit.predict(d.X.row(i).transpose()).variance + k.noise_var(), 1e-9) << "point " << i;
+  }
+  EXPECT_THROW((void)GaussianProcess(k).leave_one_out_variances(), StateError);
+  GaussianProcess one(k);
+  one.fit(d.X.topRows(1), d.Y.topRows(1));
+  EXPECT_THROW((void)one.leave_one_out_variances(), StateError);
+}
+
 TEST(GaussianProcess, PredictWithGradMatchesCentralDifferences) {
   const Data d = make_data(30, 3, 2, 2);
   const SEKernel k = kernel3();

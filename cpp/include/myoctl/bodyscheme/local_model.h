@@ -34,7 +34,15 @@
 //      the first samples of a change would absorb it (a blocked roll joint
 //      at the paper's noise moved the end link's rotation by less than the
 //      outlier gate, and the model followed it) before change_samples of
-//      them in a row notice it.
+//      them in a row notice it;
+//   4. with drop_contradicted, a model that learnt in step 3 while neither
+//      established nor mostly inliers then drops from its training window
+//      the sample the others contradict most, if that sample's leave-one-out
+//      error is beyond the outlier gate plus 3 of the leave-one-out
+//      prediction's RMS errors (at least max(min_test, 3) samples in the
+//      window; the allowance keeps a sample the others are far from): a young model that mispredicts most samples learns
+//      them all, flipped poses too, and one flip kept in the window spoils
+//      every prediction (the mean and the GPs' residuals).
 // Validity (the paper's test, θ = 3σ): at least min_test samples in the test
 // window (an established model: min(min_test, change_samples)), the mean
 // translational error of its inliers < 3 σ_trans, the mean rotational
@@ -58,8 +66,11 @@
 // sample.
 //
 // Cost: add() refits two GPs of at most train_window points, O(W³) and
-// allocating; seed() with leave-one-out scoring fits once per pass (at most
-// 3 passes) and takes every sample's leave-one-out prediction from that one
+// allocating (with drop_contradicted, a young model that mispredicts: plus
+// its window's leave-one-out predictions from that fit and at most one more
+// refit); seed() with leave-one-out scoring fits once per pass (at most
+// 3 passes; with drop_contradicted, once per dropped sample, at most W / 3)
+// and takes every sample's leave-one-out prediction from that one
 // factorisation, O(W³) per pass;
 // predict() is O(W |A|) and allocates its result.
 //
@@ -100,6 +111,10 @@ struct LocalModelConfig {
   // Whether an established valid model learns a sample it mispredicts
   // beyond a threshold (the protocol's step 3 below; false: it does not).
   bool learn_beyond_thresholds = false;
+  // Whether a young model that mispredicts most of its test window drops
+  // from its training window the sample the others contradict most (the
+  // protocol's step 4 below; false: it keeps every sample it learnt).
+  bool drop_contradicted = false;
 
   double threshold_translation() const { return 3.0 * sigma_translation; }
   double threshold_rotation() const { return 3.0 * sigma_rotation; }
@@ -161,8 +176,10 @@ class LocalModel {
   // window's, as in a GP's leave-one-out with fixed hyperparameters), so the
   // model can be valid at once; the scoring is repeated without the
   // outliers it finds (at most 3 passes, until they stay the same), and
-  // the final fit leaves them out. Without, its test window fills from
-  // later samples. Same checks as add(); nothing changes if one fails.
+  // the final fit leaves them out; with drop_contradicted, the samples the
+  // others contradict most leave the fit one at a time instead (at most a
+  // third of them), and the kept ones are scored leave-one-out, the others
+  // by the final fit. Without, its test window fills from later samples. Same checks as add(); nothing changes if one fails.
   void seed(const std::vector<std::pair<Vector, Pose>>& samples, bool score_leave_one_out = false);
 
   bool trained() const { return !train_.empty(); }
@@ -226,6 +243,22 @@ class LocalModel {
   // the model fitted to them), predicted by the fit to the other kept ones.
   void score_kept_leave_one_out(const std::vector<char>& keep, const std::vector<std::pair<Vector, Pose>>& samples,
                                 std::size_t first, std::vector<SampleError>& scores) const;
+  // A training sample predicted by the fit to the others, with the
+  // prediction's variance per rotation and per translation component.
+  struct LeaveOneOut {
+    Pose pose;
+    double variance_rotation, variance_translation;
+  };
+  // The training window's samples, each predicted by the fit to the others
+  // (the model fitted to train_, at least 2 samples).
+  std::vector<LeaveOneOut> leave_one_out_predictions() const;
+  // drop_contradicted (at least max(min_test, 3) samples): the sample
+  // whose leave-one-out error is furthest beyond the outlier gate (plus 3
+  // of the prediction's RMS errors), if any is, leaves it and the model is
+  // refitted.
+  void drop_most_contradicted_sample();
+  // That sample's index in train_ (-1: none, or too few samples).
+  int most_contradicted_sample() const;
   // Puts a score into the test window.
   void record(const SampleError& s);
   // At least min_test test samples, min_inlier_fraction of them inliers.

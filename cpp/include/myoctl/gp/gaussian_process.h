@@ -125,6 +125,12 @@ class GaussianProcess {
   // points (to rounding), from the one factorisation: O(N³ + N² M').
   // Needs N >= 2 (StateError before fit, std::invalid_argument for T).
   Matrix leave_one_out_means(const MatrixRef& T) const;
+  // Leave-one-out predictive variances of the targets (R&W Eq. 5.12, dim N):
+  //   σ²₋ᵢ = 1 / [K_y⁻¹]_ii,
+  // the variance at X_i of the GP fitted to every point but i, the noise
+  // included (as for predicting an observation, not the latent function).
+  // O(N³); needs N >= 2 (StateError before fit).
+  Vector leave_one_out_variances() const;
 
   // log p(Y | X, θ) summed over outputs:
   //   -½ Σ_m y_mᵀ α_m - M Σ_i log L_ii - ½ N M log 2π

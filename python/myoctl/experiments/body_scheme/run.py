@@ -179,6 +179,7 @@ def scheme_config(cfg: BodySchemeExperimentConfig, n_parts: int, n_actions: int,
     loc.outlier_factor, loc.min_inlier_fraction = lc.outlier_factor, lc.min_inlier_fraction
     loc.change_samples = lc.change_samples
     loc.learn_beyond_thresholds = lc.learn_beyond_thresholds
+    loc.drop_contradicted = lc.drop_contradicted
     c.local = loc
     c.validate()
     return c

@@ -99,8 +99,8 @@ class LearnerConfig(Config):
                    "sample the others contradict most (its leave-one-out error beyond the outlier gate plus 3 of "
                    "the prediction's RMS errors): it learns every sample, flipped tag poses too, and a kept flip "
                    "spoils its fit (a bent link's new model at the vision core's noise, 3 flips among 29 samples, "
-                   "never became valid). Off by default until chosen on the dev seeds and checked on held-out "
-                   "ones (the tuning_drop_contradicted_* sweeps)")
+                   "never became valid). Chosen against false on the dev seeds (the tuning_drop_contradicted_* "
+                   "sweeps); off by default until every body_scheme result folder is regenerated with it")
     threshold_scale: float = setting(1.0, range="(0, 100]",
                                      doc="the thresholds are threshold_scale x 3 sigma of the measured noise "
                                          "(1: the paper's theta = 3 sigma)")

@@ -497,6 +497,47 @@ TEST(LocalModel, AYoungModelThatMispredictsDropsTheFlipsItLearntWithDropContradi
   EXPECT_EQ(n_train, 28);  // the 32 samples but the 4 flips
 }
 
+TEST(LocalModel, SeedWithDropContradictedLeavesOutTheFlipsOneAtATime) {
+  // A revolute link's seed window of 7 at a small noise with a flip of half
+  // a turn: with drop_contradicted the flip, the sample the others
+  // contradict most, leaves the fit and the other 6 are kept, the final fit
+  // that of the 6 clean samples.
+  Rng rng(13);
+  auto chain = noisy_chain();
+  chain.position_noise = 0.0003;
+  chain.rotation_noise = 0.001;
+  auto samples = babble_samples(chain, rng, 7);
+  samples[2].second.rotation = Eigen::AngleAxisd(2.6, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                               samples[2].second.rotation;
+  LocalModelConfig c = noisy_config();
+  c.sigma_translation = 0.0015;
+  c.sigma_rotation = 0.005;
+  c.drop_contradicted = true;
+  LocalModel m(1, 2, {1}, 2, c);
+  m.seed(samples, true);
+  EXPECT_EQ(m.n_train(), 6);
+  EXPECT_EQ(m.test_error().n, 7);
+  auto clean = samples;
+  clean.erase(clean.begin() + 2);
+  LocalModel plain(1, 2, {1}, 2, c);
+  plain.seed(clean);
+  const Vector probe = Vector::Constant(2, 0.3);
+  EXPECT_EQ(m.predict(probe).rotation, plain.predict(probe).rotation);
+  EXPECT_EQ(m.predict(probe).position, plain.predict(probe).position);
+  // The flip, scored against the final fit, is an outlier (so are some of
+  // the kept ones: 7 samples leave-one-out at this noise are extrapolation
+  // near the range's ends).
+  EXPECT_GE(m.test_error().n - m.test_error().inliers, 1);
+  // Without the setting the inliers of the fit to all 7 are kept; the flip
+  // biases every leave-one-out fit it is in beyond the gate, none is an
+  // inlier, and all 7 are kept, the flip too.
+  c.drop_contradicted = false;
+  LocalModel kept_inliers(1, 2, {1}, 2, c);
+  kept_inliers.seed(samples, true);
+  EXPECT_EQ(kept_inliers.n_train(), 7);
+  EXPECT_FALSE(kept_inliers.valid());
+}
+
 TEST(LocalModel, IsEstablishedOnlyOnceValidOnAFullTestWindow) {
   // Valid on its first min_test samples, a model of a revolute link has seen
   // little of the joint's range: a sample it mispredicts there is learnt,

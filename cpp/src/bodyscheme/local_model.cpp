@@ -239,6 +239,7 @@ void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool 
     score_kept_leave_one_out(keep, samples, first, scores);
     for (const SampleError& s : scores) record(s);
     seed_scores_ = static_cast<int>(n);
+    return;  // fitted to the kept samples already
   } else if (score_leave_one_out && n >= 2) {
     // Each sample predicted by the model fitted to the others: an
     // out-of-sample test error for every sample of the window at once. An
@@ -279,7 +280,7 @@ void LocalModel::seed(const std::vector<std::pair<Vector, Pose>>& samples, bool 
 void LocalModel::score_kept_leave_one_out(const std::vector<char>& keep,
                                           const std::vector<std::pair<Vector, Pose>>& samples, std::size_t first,
                                           std::vector<SampleError>& scores) const {
-  const std::vector<LeaveOneOut> predicted = leave_one_out_predictions();
+  const std::vector<LeaveOneOut> predicted = leave_one_out_predictions(false);
   std::size_t i = 0;
   for (std::size_t k = 0; k < keep.size(); ++k) {
     if (!keep[k]) continue;
@@ -288,7 +289,7 @@ void LocalModel::score_kept_leave_one_out(const std::vector<char>& keep,
   }
 }
 
-std::vector<LocalModel::LeaveOneOut> LocalModel::leave_one_out_predictions() const {
+std::vector<LocalModel::LeaveOneOut> LocalModel::leave_one_out_predictions(bool with_variances) const {
   // The model is fitted to train_. Left out of the fit, training sample i
   // would be predicted as
   //   m₋ᵢ + g_i(z − m₋ᵢ 1) = m₋ᵢ + g_i(z − m 1) + (m − m₋ᵢ) g_i(1),
@@ -299,13 +300,16 @@ std::vector<LocalModel::LeaveOneOut> LocalModel::leave_one_out_predictions() con
   // others'), as in the GP's standard leave-one-out (R&W §5.4.2).
   const Index n = static_cast<Index>(train_.size());
   Matrix loo(n, 12), loo_ones(n, 12);
-  // Per-component predictive variances; a rigid link's prediction, the
-  // others' mean, varies with the noise alone.
+  // Per-component predictive variances: a rigid link's prediction, the
+  // others' mean, varies with the noise alone (and so they stay unless
+  // with_variances).
   Vector var_r = Vector::Constant(n, config_.sigma_rotation * config_.sigma_rotation / 3.0);
   Vector var_t = Vector::Constant(n, config_.sigma_translation * config_.sigma_translation / 3.0);
   if (complexity() > 0) {
-    var_r = rotation_gp_->leave_one_out_variances();
-    var_t = translation_gp_->leave_one_out_variances();
+    if (with_variances) {
+      var_r = rotation_gp_->leave_one_out_variances();
+      var_t = translation_gp_->leave_one_out_variances();
+    }
     Matrix R(n, 10), T(n, 4);
     for (Index i = 0; i < n; ++i) {
       const auto residual = (train_[static_cast<std::size_t>(i)].z - mean_).eval();
@@ -333,7 +337,7 @@ std::vector<LocalModel::LeaveOneOut> LocalModel::leave_one_out_predictions() con
 
 int LocalModel::most_contradicted_sample() const {
   if (static_cast<int>(train_.size()) < std::max(config_.min_test, 3)) return -1;
-  const std::vector<LeaveOneOut> predicted = leave_one_out_predictions();
+  const std::vector<LeaveOneOut> predicted = leave_one_out_predictions(true);
   // How far beyond what the others' fit allows each sample is (> 1: they
   // contradict it): the outlier gate plus 3 of the prediction's own RMS
   // errors, so a sample where the others are far (extrapolation: a region

@@ -244,14 +244,15 @@ class LocalModel {
   void score_kept_leave_one_out(const std::vector<char>& keep, const std::vector<std::pair<Vector, Pose>>& samples,
                                 std::size_t first, std::vector<SampleError>& scores) const;
   // A training sample predicted by the fit to the others, with the
-  // prediction's variance per rotation and per translation component.
+  // prediction's variance per rotation and per translation component (the
+  // noise's alone unless asked for: they cost a triangular inverse per GP).
   struct LeaveOneOut {
     Pose pose;
     double variance_rotation, variance_translation;
   };
   // The training window's samples, each predicted by the fit to the others
   // (the model fitted to train_, at least 2 samples).
-  std::vector<LeaveOneOut> leave_one_out_predictions() const;
+  std::vector<LeaveOneOut> leave_one_out_predictions(bool with_variances) const;
   // drop_contradicted (at least max(min_test, 3) samples): the sample
   // whose leave-one-out error is furthest beyond the outlier gate (plus 3
   // of the prediction's RMS errors), if any is, leaves it and the model is

@@ -11,7 +11,7 @@
 # at the previous code, that a blocked roll joint goes mostly unnoticed at the
 # paper's noise (also seen on the dev seeds): 240-259 stay the held-out set.
 # learner.drop_contradicted was chosen on the dev seeds as well (the last
-# sweeps below) and measured once on 240-259 before it became the default.
+# sweeps below) and measured once on 240-259.
 # Table I: 20 runs per fault and noise level, and without rival recall at the
 # vision noise (the ablation); Fig. 7: 10 runs per noise level. About 110 min on
 # this project's 2-core machine with 2 workers. Then:
@@ -57,12 +57,11 @@ for p in blocked_joint blocked_joint_paper_noise deformed_limb deformed_limb_pap
   $M sweep body_scheme --preset $p --grid learner.learn_beyond_thresholds=false,true --seeds 6 --first-seed 0 $W \
     --out $D/tuning_learn_beyond_thresholds_$p
 done
-# learner.drop_contradicted (the default since every folder here was regenerated with it): chosen
+# learner.drop_contradicted (off by default until every folder here is regenerated with it): chosen
 # against false on the dev seeds (0-17 for Table I at the vision core's noise, 0-5 at the paper's and for
 # Fig. 7), after dev seeds 6 and 10 of the deformed limb had been traced; then measured once on the
-# held-out seeds at the vision core's noise, before it became the default. Its ablation on the held-out
-# seeds at the vision core's noise (at the paper's noise the outlier gate seldom acts: the dev seeds'
-# runs were bit for bit the same).
+# held-out seeds at the vision core's noise (at the paper's the outlier gate is wider than any flip:
+# the dev seeds' runs were bit for bit the same).
 for p in deformed_limb blocked_joint; do
   $M sweep body_scheme --preset $p --grid learner.drop_contradicted=false,true --seeds 18 --first-seed 0 $W \
     --out $D/tuning_drop_contradicted_$p
@@ -72,6 +71,6 @@ for p in deformed_limb_paper_noise blocked_joint_paper_noise fig7; do
     --out $D/tuning_drop_contradicted_$p
 done
 for p in deformed_limb blocked_joint; do
-  $M sweep body_scheme --preset $p --set learner.drop_contradicted=false --seeds 20 --first-seed 240 $W \
-    --out $D/${p}_no_drop_contradicted
+  $M sweep body_scheme --preset $p --set learner.drop_contradicted=true --seeds 20 --first-seed 240 $W \
+    --out $D/${p}_drop_contradicted
 done

@@ -60,8 +60,10 @@ done
 # learner.drop_contradicted (off by default until every folder here is regenerated with it): chosen
 # against false on the dev seeds (0-17 for Table I at the vision core's noise, 0-5 at the paper's and for
 # Fig. 7), after dev seeds 6 and 10 of the deformed limb had been traced; then measured once on the
-# held-out seeds at the vision core's noise (at the paper's the outlier gate is wider than any flip:
-# the dev seeds' runs were bit for bit the same).
+# held-out seeds at the vision core's noise (at the paper's the outlier gate seldom acts: the dev
+# seeds' runs were bit for bit the same). These sweeps were run again, dev seeds first, after a young
+# model's drops in add() were held back until its window holds test_window samples (stop 43: a quick
+# Fig. 7 run had shown good samples dropped from windows of 5-8).
 for p in deformed_limb blocked_joint; do
   $M sweep body_scheme --preset $p --grid learner.drop_contradicted=false,true --seeds 18 --first-seed 0 $W \
     --out $D/tuning_drop_contradicted_$p

@@ -153,8 +153,16 @@ std::optional<SampleError> LocalModel::add(const VectorRef& a, const Pose& z) {
   // 3 flips among 29 samples, mispredicted its own training samples by
   // 15-19 mm, beyond the gate, and never became valid). With
   // drop_contradicted, the sample its window's others contradict most
-  // leaves the window.
-  if (config_.drop_contradicted && !established_ && !mostly_inliers()) drop_most_contradicted_sample();
+  // leaves the window, once the window holds test_window samples: with
+  // fewer, every prediction is extrapolation from a few noisy samples, and
+  // the GPs' leave-one-out variances (their signal variance estimated from
+  // that window) understate it (the first link of a quick Fig. 7 run at
+  // 7 mm noise dropped 2 of its first 8 samples, its prediction error
+  // rising from 44 to 210 mm).
+  if (config_.drop_contradicted && !established_ && !mostly_inliers() &&
+      static_cast<int>(train_.size()) >= config_.test_window) {
+    drop_most_contradicted_sample();
+  }
   return scored;
 }
 

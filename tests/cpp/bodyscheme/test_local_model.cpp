@@ -473,6 +473,11 @@ TEST(LocalModel, AYoungModelThatMispredictsDropsTheFlipsItLearntWithDropContradi
     for (int t = 0; t < 32; ++t) {
       chain.flipped = (t == 3 || t == 7 || t == 12 || t == 20) ? 1.0 : 0.0;
       feed(m, chain, rng, 1);
+      // A window smaller than the test window drops nothing (its
+      // predictions are extrapolation).
+      if (t + 1 < cc.test_window) {
+        EXPECT_EQ(m.n_train(), t + 1) << "sample " << t;
+      }
     }
     chain.flipped = 0.0;
     // Flips left in the training window: its fit mispredicts the exact

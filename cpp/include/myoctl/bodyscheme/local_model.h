@@ -39,10 +39,11 @@
 //      established nor mostly inliers then drops from its training window
 //      the sample the others contradict most, if that sample's leave-one-out
 //      error is beyond the outlier gate plus 3 of the leave-one-out
-//      prediction's RMS errors (at least max(min_test, 3) samples in the
-//      window; the allowance keeps a sample the others are far from): a young model that mispredicts most samples learns
-//      them all, flipped poses too, and one flip kept in the window spoils
-//      every prediction (the mean and the GPs' residuals).
+//      prediction's RMS errors (the allowance keeps a sample the others
+//      are far from), once the window holds test_window samples (fewer are
+//      extrapolation everywhere): a young model that mispredicts most
+//      samples learns them all, flipped poses too, and one flip kept in the
+//      window spoils every prediction (the mean and the GPs' residuals).
 // Validity (the paper's test, θ = 3σ): at least min_test samples in the test
 // window (an established model: min(min_test, change_samples)), the mean
 // translational error of its inliers < 3 σ_trans, the mean rotational
@@ -253,7 +254,8 @@ class LocalModel {
   // The training window's samples, each predicted by the fit to the others
   // (the model fitted to train_, at least 2 samples).
   std::vector<LeaveOneOut> leave_one_out_predictions(bool with_variances) const;
-  // drop_contradicted (at least max(min_test, 3) samples): the sample
+  // drop_contradicted (add(): at least test_window samples; seed(): at
+  // least max(min_test, 3), at most a third of them dropped): the sample
   // whose leave-one-out error is furthest beyond the outlier gate (plus 3
   // of the prediction's RMS errors), if any is, leaves it and the model is
   // refitted.

@@ -92,3 +92,15 @@ def test_report_of_nothing_is_a_clear_error(tmp_path):
         report.build([str(tmp_path)])
     with pytest.raises(ValueError, match="not a folder"):
         report.build([str(tmp_path / "nope")])
+
+
+def test_every_file_the_readme_links_to_exists():
+    # A regenerated results folder with another seed leaves an image link in
+    # the README's prose pointing at nothing (the body_scheme figures once did).
+    with open(os.path.join(REPO, "README.md"), encoding="utf-8") as f:
+        text = f.read()
+    targets = [t.split("#")[0] for t in re.findall(r"\]\(([^)\s]+)\)", text)]
+    local = [t for t in targets if t and not re.match(r"[a-z]+:", t)]
+    assert local, "the README links to no file of the repository"
+    missing = [t for t in local if not os.path.exists(os.path.join(REPO, t))]
+    assert not missing, f"README links to missing files: {missing}"

@@ -117,7 +117,9 @@ def test_rejects_bad_arguments_by_name():
 def test_threads_on_one_scheme_are_serialised():
     """Four threads observing one scheme at once: the lock serialises them, so
     the pool and its models stay consistent (every model saw every sample)."""
-    scheme = bs.BodyScheme(config())
+    c = config()
+    c.local.drop_contradicted = False  # every model keeps every sample it saw: what is counted below
+    scheme = bs.BodyScheme(c)
     rng = np.random.default_rng(3)
     samples = []
     for _ in range(40):

@@ -69,7 +69,10 @@ TEST(BodySchemeArchive, ALoadedSchemeContinuesBitForBitThroughABlockAndItsRepair
   auto chain = noisy_chain();
   Rng rng(21);
   BodyScheme original(testing::scheme_config(chain));
-  for (const Sample& s : babble(chain, rng, 60)) original.observe(s.q, s.observed);
+  // Long enough for the models to be established: a young model of the
+  // blocked link would drop its contradicted samples (drop_contradicted)
+  // and adapt without the sampling this test is meant to cover.
+  for (const Sample& s : babble(chain, rng, 120)) original.observe(s.q, s.observed);
   ASSERT_TRUE(original.structure_valid());
   // Saved in the middle of a change: the structure has turned invalid, the
   // models of the blocked link are failing and frozen, and the recent

@@ -547,9 +547,13 @@ TEST(LocalModel, IsEstablishedOnlyOnceValidOnAFullTestWindow) {
   // Valid on its first min_test samples, a model of a revolute link has seen
   // little of the joint's range: a sample it mispredicts there is learnt,
   // not taken for a changed body (which would freeze it half-trained).
+  // Without drop_contradicted, which would then drop the samples of the
+  // changed body the others contradict (its own tests above).
   auto chain = noisy_chain();
   Rng rng(5);
-  LocalModel m(1, 2, {1}, 2, noisy_config());
+  LocalModelConfig young = noisy_config();
+  young.drop_contradicted = false;
+  LocalModel m(1, 2, {1}, 2, young);
   int t = 0;
   for (; t < 40 && !m.valid(); ++t) feed(m, chain, rng, 1);
   ASSERT_TRUE(m.valid());

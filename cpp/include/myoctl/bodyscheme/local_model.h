@@ -114,8 +114,10 @@ struct LocalModelConfig {
   bool learn_beyond_thresholds = false;
   // Whether a young model that mispredicts most of its test window drops
   // from its training window the sample the others contradict most (the
-  // protocol's step 4 below; false: it keeps every sample it learnt).
-  bool drop_contradicted = false;
+  // protocol's step 4 below; false: it keeps every sample it learnt, the
+  // behaviour before it was added). True: a flipped tag pose learnt by a
+  // young model otherwise spoils its fit for good.
+  bool drop_contradicted = true;
 
   double threshold_translation() const { return 3.0 * sigma_translation; }
   double threshold_rotation() const { return 3.0 * sigma_rotation; }

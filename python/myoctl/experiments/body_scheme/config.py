@@ -95,12 +95,14 @@ class LearnerConfig(Config):
                    "paper's noise was first noticed in 5 runs of 6 against 3): it does not, so the first samples of a "
                    "body change are not absorbed before change_samples of them notice it")
     drop_contradicted: bool = setting(
-        False, doc="a young model that mispredicts most of its test window drops from its training window the "
+        True, doc="a young model that mispredicts most of its test window drops from its training window the "
                    "sample the others contradict most (its leave-one-out error beyond the outlier gate plus 3 of "
-                   "the prediction's RMS errors): it learns every sample, flipped tag poses too, and a kept flip "
+                   "the prediction's RMS errors), once the window holds test_window samples (fewer are "
+                   "extrapolation everywhere): it learns every sample, flipped tag poses too, and a kept flip "
                    "spoils its fit (a bent link's new model at the vision core's noise, 3 flips among 29 samples, "
                    "never became valid). Chosen against false on the dev seeds (the tuning_drop_contradicted_* "
-                   "sweeps); off by default until every body_scheme result folder is regenerated with it")
+                   "sweeps: the deformed limb at the vision core's noise recovered sooner, the paper's noise the "
+                   "same); the *_no_drop_contradicted rows are its ablation")
     threshold_scale: float = setting(1.0, range="(0, 100]",
                                      doc="the thresholds are threshold_scale x 3 sigma of the measured noise "
                                          "(1: the paper's theta = 3 sigma)")

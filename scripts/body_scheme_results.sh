@@ -12,8 +12,10 @@
 # paper's noise (also seen on the dev seeds): 240-259 stay the held-out set.
 # learner.drop_contradicted was chosen on the dev seeds as well (the last
 # sweeps below) and measured once on 240-259 before it became the default; the
-# lengthscale and learn_beyond_thresholds sweeps were made before it and run
-# without it (DROP_OFF below), as they were chosen.
+# lengthscale and learn_beyond_thresholds sweeps were made before it existed
+# (the folders in the repository are those runs) and are run here without it
+# (DROP_OFF below), as they were chosen: without it the code takes the path it
+# took then.
 # Table I: 20 runs per fault and noise level, and without rival recall at the
 # vision noise (the ablation); Fig. 7: 10 runs per noise level. About 110 min on
 # this project's 2-core machine with 2 workers. Then:

@@ -33,11 +33,12 @@ def test_fig7_error_falls_and_the_scratch_structure_is_the_chain(fig7):
     assert m["visibility"] > 0.9  # arm2's tags face the camera; the babbling checks visibility
 
 
-def test_fig7_error_falls_with_drop_contradicted():
-    # A young model drops no sample before its window holds test_window samples: with fewer, at this
-    # resolution's 7 mm noise, the first link's model took samples at the range's ends for contradicted
-    # and its error rose from 44 to 210 mm.
-    prediction = bs.run(small(bs.FIG7, **{"learner.drop_contradicted": True}), seed=0)["metrics"]["prediction_error_m"]
+def test_fig7_error_falls_without_drop_contradicted():
+    # The fixture's run has learner.drop_contradicted on (the default), where a young model drops no sample
+    # before its window holds test_window samples (with fewer, at this resolution's 7 mm noise, the first
+    # link's model took samples at the range's ends for contradicted and its error rose from 44 to 210 mm);
+    # its ablation learns too.
+    prediction = bs.run(small(bs.FIG7, **{"learner.drop_contradicted": False}), seed=0)["metrics"]["prediction_error_m"]
     assert np.mean(prediction[-3:]) < 0.5 * np.mean(prediction[:2])
 
 

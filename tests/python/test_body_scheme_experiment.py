@@ -61,6 +61,14 @@ def test_a_blocked_joint_is_detected_and_repaired():
     seen = sum(not np.isnan(e) for e in tr["error_m"][40:detected])
     assert seen <= 4, (detected, seen)
     assert sum(tr["sampled"][40:]) > 0  # new local models were sampled for the changed link
+    m = r["metrics"]
+    # Scenario 1's timeline: the first sample that sampled a model, then a new model in the structure (the
+    # last link's model in use is no longer the engineered one), before the recovery's end.
+    first_sampled = next(t for t in range(40, 90) if tr["sampled"][t] > 0)
+    assert m["new_model_sampled_after_failure"] == first_sampled - 40
+    assert detected - 40 < m["new_model_sampled_after_failure"] <= m["new_model_in_use_after_failure"] < 90 - 40
+    engineered = tr["last_link"][39][0]
+    assert tr["last_link"][40 + m["new_model_in_use_after_failure"]][0] != engineered
     assert r["metrics"]["recovery_after_failure"] < 90 - 40  # recovered inside the interval (not censored)
     assert r["timing"]["update_ms"]["p99"] > 0
 

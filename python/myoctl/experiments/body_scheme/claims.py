@@ -12,6 +12,10 @@ PAPER_TABLE_I = {
     "deform_link": {"recovery_after_failure": (20.20, 1.96), "recovery_after_repair": (11.10, 0.83),
                     "recovery_after_failure_again": (12.10, 1.64)},
 }
+# Scenario 1 (Figs. 5-6, one run): after the block at t = 100 a new local model is sampled at t = 115, in use
+# at t = 126 (and trained by about t = 135, which our recovery time measures: Table I's rows).
+PAPER_SCENARIO_1 = {"new_model_sampled_after_failure": (15, "a new local model sampled", "t = 115"),
+                    "new_model_in_use_after_failure": (26, "a new local model in use", "t = 126")}
 PAPER_VISIBILITY = 0.868
 PAPER_FIG7_SAMPLES = 7  # "after 7 samples" (caption); "about 15" in the text
 
@@ -30,6 +34,10 @@ _FIG7_NOTE = ("the true chain's local models learnt from n samples (the structur
 _CONTROL_NOTE = ("mean exact end-effector error, relative to the base marker, after reaching 5 targets through "
                  "the model learnt from 20 samples, over the perception noise; 'about' read as within 1.5x")
 
+_TIMELINE_NOTE = ("samples from the block at t = 100 until the scheme samples its first new local model / until a "
+                  "model created after the block is in the structure; one run in the paper (Figs. 5-6), the mean "
+                  "over ours; 'about' read as within 1.5x the paper's; never before the repair counts the whole "
+                  "interval")
 _EVENTS = (("recovery_after_failure", "after the failure"), ("recovery_after_repair", "after the repair"),
            ("recovery_after_failure_again", "after the same failure again"))
 _FAULT_NAMES = {"block_joint": "blocked joint", "deform_link": "deformed limb"}
@@ -55,6 +63,14 @@ def _table_claims() -> tuple:
                              where={"scenario.kind": "failure", "scenario.fault": fault, "vision.noise": noise,
                            "learner.rival_recall": True},
                              protocol="mean over the runs of 1 (all three recoveries happened) or 0"))
+    for metric, (samples, what, when) in PAPER_SCENARIO_1.items():
+        for noise in NOISE_LEVELS:
+            out.append(Claim(f"scenario1_{metric}_{noise}",
+                             f"Figs. 5-6, blocked joint: {what} {samples} samples after the block ({_NOISE[noise]})",
+                             f"{samples} samples ({when}, one run)", metric, "<=", 1.5 * samples,
+                             where={"scenario.kind": "failure", "scenario.fault": "block_joint", "vision.noise": noise,
+                                    "learner.rival_recall": True},
+                             protocol=_TIMELINE_NOTE, unit="samples"))
     return tuple(out)
 
 

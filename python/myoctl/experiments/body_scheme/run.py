@@ -300,9 +300,10 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
     nj, ee = robot.plant.n_joints, robot.plant.n_markers - 1
     scheme = bodyscheme.BodyScheme(scheme_config(cfg, nj + 1, nj, noise, start_empty=True))
     ids = [scheme.add_model(a, b, acts) for a, b, acts in true_chain(nj)]
+    created = len(ids)  # local models created so far: ids count up from 0 (stable for a model's life)
     for _ in range(sc.pretrain_samples):
         q, observed, _ = robot.sample()
-        scheme.observe(q, observed)
+        created += scheme.observe(q, observed).models_sampled
     scheme.set_structure(ids)
     # The combined model is scored like a local model: within 3 sigma of the base-to-end-effector noise.
     scale = 3.0 * cfg.learner.threshold_scale
@@ -310,6 +311,7 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
 
     errors_t, errors_r, within, scored, last_link, valid, sampled, recalled, update_s = [], [], [], [], [], [], [], [], []
     in_use = []  # the structure's model ids after each sample
+    created_before = []  # local models created before each sample
     events = list(sc.event_times)
     blocked_at: dict = {}
     for t in range(sc.samples):
@@ -321,6 +323,7 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
         if ok:
             predicted = scheme.predict(q)[ee]
             et, er = bodyscheme.transform_error(predicted, bodyscheme.relative_transform(observed[0], observed[ee]))
+        created_before.append(created)
         t0 = time.perf_counter()
         report = scheme.observe(q, observed)
         update_s.append(time.perf_counter() - t0)
@@ -334,6 +337,7 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
         valid.append(scheme.structure_valid)
         in_use.append(sorted(e.model for e in structure))
         sampled.append(report.models_sampled)
+        created += report.models_sampled
         recalled.append(report.models_recalled)
 
     recovery, recovered, detection = [], [], []
@@ -351,8 +355,16 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
         # Not recovered before the next event: the whole interval (a lower bound; full_recovery says so).
         recovery.append(got if got >= 0 else bounds[k + 1] - start)
         recovered.append(got >= 0)
+    # Scenario 1's timeline after the first failure (the paper's Figs. 5-6: a new local model sampled at t = 115,
+    # in use at t = 126, after the block at 100): samples from the event until the first new local model is
+    # sampled, and until a model created after the event is in the structure; never before the next event
+    # counts that whole interval.
+    first, span = events[0], bounds[1] - events[0]
+    new_sampled = next((t - first for t in range(first, bounds[1]) if sampled[t] > 0), span)
+    new_in_use = next((t - first for t in range(first, bounds[1]) if max(in_use[t]) >= created_before[first]), span)
     metrics = {
-        "detected_after_failure": detection[0], "detected_after_failure_again": detection[2],
+        "detected_after_failure": detection[0],
+        "new_model_sampled_after_failure": new_sampled, "new_model_in_use_after_failure": new_in_use, "detected_after_failure_again": detection[2],
         "failures_noticed": int(detection[0] >= 0) + int(detection[2] >= 0),
         "recovery_after_failure": recovery[0], "recovery_after_repair": recovery[1],
         "recovery_after_failure_again": recovery[2],

@@ -3,7 +3,8 @@
 # figures) from the code at HEAD. Seeds 1-10 are held out: the settings
 # (controller.time_scale, teacher.clearance_m, the start grid) were chosen on
 # seed 0, whose sweeps are kept as tuning_*; the grasp preset's time_scale on
-# seeds 0 and 11-17 (tuning_time_scale_grasp_seeds11_18 keeps part of it). About 26 min
+# seeds 0 and 11-17 (tuning_time_scale_grasp_seeds11_18 keeps part of it) and
+# teacher.front_reach_m on seeds 11-18. About 36 min
 # on this project's 2-core machine with 2 workers. Then:
 #   myoctl report docs/results --out /tmp/report.html --readme README.md
 set -euo pipefail
@@ -17,13 +18,19 @@ for p in box grasp box_moved; do
   $M sweep ds_reaching --preset $p --seeds 10 --first-seed 1 $W --out $D/$p
   $M run ds_reaching --preset $p --seed 1 --out $D/${p}_seed1 --no-progress
 done
-for p in box grasp; do
-  $M sweep ds_reaching --preset $p --grid controller.time_scale=4,8,12,16 --seeds 1 --first-seed 0 $W \
-    --out $D/tuning_time_scale_$p
-done
-$M sweep ds_reaching --preset grasp --grid controller.time_scale=8,10,12 --seeds 8 --first-seed 11 $W \
+# The grasp tuning sweeps below but the last were made before teacher.front_reach_m was chosen (the
+# teacher then came from the front from 3 cm behind the piece on): they run at that setting, as they
+# were chosen.
+FRONT_OLD="--set teacher.front_reach_m=0.03"
+$M sweep ds_reaching --preset box --grid controller.time_scale=4,8,12,16 --seeds 1 --first-seed 0 $W \
+  --out $D/tuning_time_scale_box
+$M sweep ds_reaching --preset grasp $FRONT_OLD --grid controller.time_scale=4,8,12,16 --seeds 1 --first-seed 0 $W \
+  --out $D/tuning_time_scale_grasp
+$M sweep ds_reaching --preset grasp $FRONT_OLD --grid controller.time_scale=8,10,12 --seeds 8 --first-seed 11 $W \
   --out $D/tuning_time_scale_grasp_seeds11_18
 $M sweep ds_reaching --preset box --grid model.max_components=8,16 --seeds 1 --first-seed 0 $W \
   --out $D/tuning_max_components_box
-$M sweep ds_reaching --preset grasp --grid model.max_components=4,8,12,16 --seeds 1 --first-seed 0 $W \
+$M sweep ds_reaching --preset grasp $FRONT_OLD --grid model.max_components=4,8,12,16 --seeds 1 --first-seed 0 $W \
   --out $D/tuning_max_components_grasp
+$M sweep ds_reaching --preset grasp --grid teacher.front_reach_m=0.0,0.03,0.06,0.09 --seeds 8 --first-seed 11 $W \
+  --out $D/tuning_front_reach_grasp_seeds11_18

@@ -105,3 +105,23 @@ def test_config_rejects_bad_values_by_key():
         with_overrides(dr.BASE, {"task": "juggle"})
     with pytest.raises(ConfigError, match="controller.time_scale"):
         with_overrides(dr.BASE, {"controller.time_scale": 0.0})
+
+
+def test_the_grasp_teacher_comes_from_the_front_only_from_far_enough_behind_the_piece():
+    cfg = dr.PRESETS["grasp"]
+    scene = sc.Scene(cfg, 0)
+    scene.restore()
+    scene.fork = sc.fork_axes(scene, sc.grasp_pose(scene))
+    along, across = scene.fork
+    target = scene.target()
+    reach = cfg.teacher.front_reach_m
+    rng = np.random.default_rng(0)
+    for behind, expected in ((reach + 0.01, "front"), (reach - 0.01, "above"), (-0.05, "above")):
+        start = target + np.array([-behind, -0.1, -0.01])
+        via, approach = teacher.via_point(scene, start, target, rng)
+        assert approach == expected, behind
+        # the via point lies on the approach's axis through the fork, about clearance_m out
+        direction = -along if expected == "front" else across
+        offset = via - target
+        assert np.linalg.norm(offset - (offset @ direction) * direction) < 1e-9
+        assert abs(offset @ direction - cfg.teacher.clearance_m) < 5 * cfg.teacher.variability_m

@@ -42,9 +42,14 @@ class TeacherConfig(Config):
                                      "the piece (above it or in front of it)")
     variability_m: float = setting(0.01, unit="m", range="[0, 0.1]",
                                    doc="the teacher's variability: sd of each via point's offset per axis")
-    front_reach_m: float = setting(0.03, unit="m", range="[-1, 1]",
+    front_reach_m: float = setting(0.09, unit="m", range="[-1, 1]",
                                    doc="grasp task: a start more than this behind the piece (toward the robot, in "
-                                       "x) is approached from the front, any other from above")
+                                       "x) is approached from the front, any other from above (the paper does not "
+                                       "say where its teacher switched). 0.09 was chosen among 0, 0.03, 0.06 and "
+                                       "0.09 on the grasp tuning seeds 11-18 for the acceleration model's "
+                                       "successes (tuning_front_reach_grasp_seeds11_18); at it the start grid's "
+                                       "two rows nearest the robot (10 and 12 cm behind the piece) are "
+                                       "approached from the front, beyond 0.10 only one")
     smoothing_steps: float = setting(5.0, unit="steps", range="[0, 100]",
                                      doc="sd of the Gaussian filter on the time-normalised demonstrations")
     hold_steps: int = setting(200, unit="steps", range="[0, 100000]",

@@ -4,7 +4,7 @@
 # (controller.time_scale, teacher.clearance_m, the start grid) were chosen on
 # seed 0, whose sweeps are kept as tuning_*; the grasp preset's time_scale on
 # seeds 0 and 11-17 (tuning_time_scale_grasp_seeds11_18 keeps part of it) and
-# teacher.front_reach_m on seeds 11-18. About 36 min
+# teacher.front_reach_m on seeds 11-18. About 45 min
 # on this project's 2-core machine with 2 workers. Then:
 #   myoctl report docs/results --out /tmp/report.html --readme README.md
 set -euo pipefail
@@ -34,3 +34,6 @@ $M sweep ds_reaching --preset grasp $FRONT_OLD --grid model.max_components=4,8,1
   --out $D/tuning_max_components_grasp
 $M sweep ds_reaching --preset grasp --grid teacher.front_reach_m=0.0,0.03,0.06,0.09 --seeds 8 --first-seed 11 $W \
   --out $D/tuning_front_reach_grasp_seeds11_18
+# The time scale checked again at the chosen front_reach_m (10 kept).
+$M sweep ds_reaching --preset grasp --grid controller.time_scale=8,10,12 --seeds 8 --first-seed 11 $W \
+  --out $D/tuning_time_scale_grasp_front9_seeds11_18

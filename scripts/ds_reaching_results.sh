@@ -18,9 +18,9 @@ for p in box grasp box_moved; do
   $M sweep ds_reaching --preset $p --seeds 10 --first-seed 1 $W --out $D/$p
   $M run ds_reaching --preset $p --seed 1 --out $D/${p}_seed1 --no-progress
 done
-# The grasp tuning sweeps below but the last were made before teacher.front_reach_m was chosen (the
+# The grasp tuning sweeps with FRONT_OLD were made before teacher.front_reach_m was chosen (the
 # teacher then came from the front from 3 cm behind the piece on): they run at that setting, as they
-# were chosen.
+# were chosen; the last two sweeps chose it and checked the time scale at it.
 FRONT_OLD="--set teacher.front_reach_m=0.03"
 $M sweep ds_reaching --preset box --grid controller.time_scale=4,8,12,16 --seeds 1 --first-seed 0 $W \
   --out $D/tuning_time_scale_box

@@ -364,7 +364,8 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
     new_in_use = next((t - first for t in range(first, bounds[1]) if max(in_use[t]) >= created_before[first]), span)
     metrics = {
         "detected_after_failure": detection[0],
-        "new_model_sampled_after_failure": new_sampled, "new_model_in_use_after_failure": new_in_use, "detected_after_failure_again": detection[2],
+        "new_model_sampled_after_failure": new_sampled, "new_model_in_use_after_failure": new_in_use,
+        "detected_after_failure_again": detection[2],
         "failures_noticed": int(detection[0] >= 0) + int(detection[2] >= 0),
         "recovery_after_failure": recovery[0], "recovery_after_repair": recovery[1],
         "recovery_after_failure_again": recovery[2],

@@ -91,6 +91,29 @@ def test_the_learner_settings_reach_the_local_models():
         assert local.threshold_translation == pytest.approx(0.006)
 
 
+def test_fig7_predicts_nothing_before_every_link_has_a_sample():
+    # The 6-DOF arm's tags are hidden in some postures: with the end marker unseen in the first sample, the last
+    # link's model has no sample there, and the first prediction and control errors are missing (it raised).
+    run_module = importlib.import_module("myoctl.experiments.body_scheme.run")
+    cfg = small(bs.PRESETS["fig7_arm6"], **{"scenario.samples": 3, "scenario.scratch_samples": 0})
+    robot = bs.Robot(cfg, seed=0)
+    robot.move(robot.home)
+    noise = bs.calibrate(robot, cfg.vision.calibration_samples)
+    sample, calls = robot.sample, []
+
+    def end_marker_unseen_first(*args, **kwargs):
+        q, observed, truth = sample(*args, **kwargs)
+        calls.append(1)
+        if len(calls) == 1:
+            observed = list(observed[:-1]) + [None]
+        return q, observed, truth
+
+    robot.sample = end_marker_unseen_first
+    m = run_module.run_fig7(cfg, robot, noise)["metrics"]
+    assert np.isnan(m["prediction_error_m"][0]) and np.isnan(m["control_error_m"][0])
+    assert np.all(np.isfinite(m["prediction_error_m"][1:])) and np.isfinite(m["final_control_error_m"])
+
+
 def test_the_six_dof_arm_learns_its_chain_from_scratch():
     """manipulator6_markers, nothing wrong: from the pool of every marker pair at complexity <= 1
     (147 local models) the structure found is the true kinematic chain."""

@@ -38,6 +38,10 @@ _TIMELINE_NOTE = ("samples from the block at t = 100 until the scheme samples it
                   "model created after the block is in the structure; one run in the paper (Figs. 5-6), the mean "
                   "over ours; 'about' read as within 1.5x the paper's; never before the repair counts the whole "
                   "interval")
+_SCRATCH_NOTE = ("a scheme learning from scratch out of every marker pair's local models of up to one action "
+                 "(147 on the 6-DOF arm) over scenario.scratch_samples samples; 1 if the structure at the end is the "
+                 "true chain, the mean over the seeds")
+_ARM2 = {"robot.model": "arm2_markers"}
 _EVENTS = (("recovery_after_failure", "after the failure"), ("recovery_after_repair", "after the repair"),
            ("recovery_after_failure_again", "after the same failure again"))
 _FAULT_NAMES = {"block_joint": "blocked joint", "deform_link": "deformed limb"}
@@ -79,11 +83,25 @@ CLAIMS = (
     + tuple(Claim(f"fig7_prediction_{noise}",
                   f"Fig. 7: the prediction beats the marker noise after {PAPER_FIG7_SAMPLES} samples ({_NOISE[noise]})",
                   f"{PAPER_FIG7_SAMPLES} samples (caption; 'about 15' in the text)", "samples_to_beat_noise", "<=",
-                  float(PAPER_FIG7_SAMPLES), where={"scenario.kind": "fig7", "vision.noise": noise},
+                  float(PAPER_FIG7_SAMPLES), where={"scenario.kind": "fig7", "vision.noise": noise, **_ARM2},
                   protocol=_FIG7_NOTE, unit="samples") for noise in NOISE_LEVELS)
     + tuple(Claim(f"fig7_control_{noise}", f"Fig. 7: control error about the perception noise ({_NOISE[noise]})",
                   "≈ perception noise", "control_over_noise", "<=", 1.5,
-                  where={"scenario.kind": "fig7", "vision.noise": noise}, protocol=_CONTROL_NOTE, unit="ratio")
+                  where={"scenario.kind": "fig7", "vision.noise": noise, **_ARM2}, protocol=_CONTROL_NOTE,
+                  unit="ratio")
+            for noise in NOISE_LEVELS)
+    # The extension beyond the paper: Fig. 7's protocol on the 6-DOF arm (fig7_arm6*), and its chain from scratch.
+    + tuple(Claim(f"arm6_{what}_{noise}", f"extension beyond the paper: the 6-DOF arm, {text} ({_NOISE[noise]})",
+                  "— (not in the paper: its Fig. 7 robot had 2 DOF)", metric, relation, threshold,
+                  where={"scenario.kind": "fig7", "vision.noise": noise, "robot.model": "manipulator6_markers"},
+                  protocol=note, unit=unit)
+            for what, text, metric, relation, threshold, note, unit in (
+                ("scratch", "learnt from scratch, the structure is its kinematic chain", "scratch_structure_correct",
+                 ">=", 1.0, _SCRATCH_NOTE, ""),
+                ("prediction", "the prediction beats the marker noise within 20 samples", "samples_to_beat_noise",
+                 "<=", 20.0, _FIG7_NOTE, "samples"),
+                ("control", "control error about the perception noise", "control_over_noise", "<=", 1.5,
+                 _CONTROL_NOTE, "ratio"))
             for noise in NOISE_LEVELS)
     + (Claim("visibility", "markers visible 86.8 % of the time (the paper's hardware)", "0.868", "visibility", ">=",
              PAPER_VISIBILITY, where={"scenario.kind": "failure", "vision.noise": "vision"},

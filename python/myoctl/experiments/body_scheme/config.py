@@ -178,6 +178,10 @@ TOOL = with_overrides(BASE, {"scenario.fault": "tool", "scenario.fault_offset_m"
 FIG7 = with_overrides(BASE, {"robot.model": "arm2_markers", "robot.babble_range": 0.8, "scenario.kind": "fig7",
                              "scenario.samples": 20, "scenario.fault_joint": "joint2", "scenario.fault_body": "link2"})
 
+# An extension beyond the paper (its Fig. 7 robot had 2 DOF): the Fig. 7 protocol on the 6-DOF arm of the
+# failure scenarios, and its chain learnt from scratch out of every marker pair's local models.
+FIG7_ARM6 = with_overrides(BASE, {"scenario.kind": "fig7", "scenario.samples": 20, "scenario.scratch_samples": 150})
+
 
 def _paper_noise(cfg: BodySchemeExperimentConfig) -> BodySchemeExperimentConfig:
     return with_overrides(cfg, {"vision.noise": "paper"})
@@ -186,7 +190,8 @@ def _paper_noise(cfg: BodySchemeExperimentConfig) -> BodySchemeExperimentConfig:
 PRESETS = {"blocked_joint": BLOCKED_JOINT, "blocked_joint_paper_noise": _paper_noise(BLOCKED_JOINT),
            "deformed_limb": DEFORMED_LIMB, "deformed_limb_paper_noise": _paper_noise(DEFORMED_LIMB),
            "tool": TOOL, "tool_paper_noise": _paper_noise(TOOL),
-           "fig7": FIG7, "fig7_paper_noise": _paper_noise(FIG7)}
+           "fig7": FIG7, "fig7_paper_noise": _paper_noise(FIG7),
+           "fig7_arm6": FIG7_ARM6, "fig7_arm6_paper_noise": _paper_noise(FIG7_ARM6)}
 
 
 def quick(cfg: BodySchemeExperimentConfig) -> BodySchemeExperimentConfig:

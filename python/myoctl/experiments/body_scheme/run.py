@@ -228,7 +228,8 @@ def run_fig7(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> dict
     fixed = scheme_config(cfg, nj + 1, nj, noise, start_empty=True)
     fixed.patience = sc.samples + 1
     scheme = bodyscheme.BodyScheme(fixed)
-    scheme.set_structure([scheme.add_model(a, b, acts) for a, b, acts in true_chain(nj)])
+    chain = [scheme.add_model(a, b, acts) for a, b, acts in true_chain(nj)]
+    scheme.set_structure(chain)
     targets = truth_ee[: sc.control_targets]
     # Reaching starts: home and the corners of the babbling box halfway out (the descent is local).
     corners = np.array(np.meshgrid(*[[-0.5, 0.5]] * nj)).reshape(nj, -1).T
@@ -236,6 +237,12 @@ def run_fig7(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> dict
     prediction, control = [], []
     for q, observed, _ in train:
         scheme.observe(q, observed)
+        if not all(scheme.model(i).trained for i in chain):
+            # A link whose markers were not both seen yet has no sample: no prediction (the 2-DOF arm's tags
+            # always face the camera; the 6-DOF arm's are hidden in some postures).
+            prediction.append(float("nan"))
+            control.append(float("nan"))
+            continue
         prediction.append(float(np.mean([np.linalg.norm(scheme.predict(qt)[ee].position - te)
                                          for (qt, _, _), te in zip(test, truth_ee)])))
         errors = []

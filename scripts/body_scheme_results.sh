@@ -17,7 +17,8 @@
 # (DROP_OFF below), as they were chosen: without it the code takes the path it
 # took then.
 # Table I: 20 runs per fault and noise level, and without rival recall at the
-# vision noise (the ablation); Fig. 7: 10 runs per noise level. About 110 min on
+# vision noise (the ablation); Fig. 7 (and its extension to the 6-DOF arm): 10
+# runs per noise level. About 120 min on
 # this project's 2-core machine with 2 workers. Then:
 #   myoctl report docs/results --out /tmp/report.html --readme README.md
 set -euo pipefail
@@ -31,6 +32,7 @@ mkdir -p "$D"
 $M run body_scheme --preset blocked_joint --seed 240 --out $D/blocked_joint_seed240 --no-progress
 $M run body_scheme --preset fig7 --seed 240 --out $D/fig7_seed240 --no-progress
 $M run body_scheme --preset fig7_paper_noise --seed 240 --out $D/fig7_paper_noise_seed240 --no-progress
+$M run body_scheme --preset fig7_arm6 --seed 240 --out $D/fig7_arm6_seed240 --no-progress
 for p in blocked_joint blocked_joint_paper_noise deformed_limb deformed_limb_paper_noise; do
   $M sweep body_scheme --preset $p --seeds 20 --first-seed 240 $W --out $D/$p
 done
@@ -45,7 +47,7 @@ for p in blocked_joint blocked_joint_paper_noise deformed_limb deformed_limb_pap
   $M sweep body_scheme --preset $p --set learner.learn_beyond_thresholds=true --seeds 20 --first-seed 240 $W \
     --out $D/${p}_learn_beyond_thresholds
 done
-for p in fig7 fig7_paper_noise tool tool_paper_noise; do
+for p in fig7 fig7_paper_noise tool tool_paper_noise fig7_arm6 fig7_arm6_paper_noise; do
   $M sweep body_scheme --preset $p --seeds 10 --first-seed 240 $W --out $D/$p
 done
 # The lengthscale's choice, on the dev seeds (not the held-out ones).

@@ -41,7 +41,7 @@ _TIMELINE_NOTE = ("samples from the block at t = 100 until the scheme samples it
 _SCRATCH_NOTE = ("a scheme learning from scratch out of every marker pair's local models of up to one action "
                  "(147 on the 6-DOF arm) over scenario.scratch_samples samples; 1 if the structure at the end is the "
                  "true chain, the mean over the seeds")
-_ARM2 = {"robot.model": "arm2_markers"}
+_ARM2, _ARM6 = {"robot.model": "arm2_markers"}, {"robot.model": "manipulator6_markers"}
 _EVENTS = (("recovery_after_failure", "after the failure"), ("recovery_after_repair", "after the repair"),
            ("recovery_after_failure_again", "after the same failure again"))
 _FAULT_NAMES = {"block_joint": "blocked joint", "deform_link": "deformed limb"}
@@ -93,7 +93,7 @@ CLAIMS = (
     # The extension beyond the paper: Fig. 7's protocol on the 6-DOF arm (fig7_arm6*), and its chain from scratch.
     + tuple(Claim(f"arm6_{what}_{noise}", f"extension beyond the paper: the 6-DOF arm, {text} ({_NOISE[noise]})",
                   "— (not in the paper: its Fig. 7 robot had 2 DOF)", metric, relation, threshold,
-                  where={"scenario.kind": "fig7", "vision.noise": noise, "robot.model": "manipulator6_markers"},
+                  where={"scenario.kind": "fig7", "vision.noise": noise, **_ARM6},
                   protocol=note, unit=unit)
             for what, text, metric, relation, threshold, note, unit in (
                 ("scratch", "learnt from scratch, the structure is its kinematic chain", "scratch_structure_correct",

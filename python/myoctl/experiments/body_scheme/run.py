@@ -307,10 +307,9 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
     nj, ee = robot.plant.n_joints, robot.plant.n_markers - 1
     scheme = bodyscheme.BodyScheme(scheme_config(cfg, nj + 1, nj, noise, start_empty=True))
     ids = [scheme.add_model(a, b, acts) for a, b, acts in true_chain(nj)]
-    created = len(ids)  # local models created so far: ids count up from 0 (stable for a model's life)
     for _ in range(sc.pretrain_samples):
         q, observed, _ = robot.sample()
-        created += scheme.observe(q, observed).models_sampled
+        scheme.observe(q, observed)
     scheme.set_structure(ids)
     # The combined model is scored like a local model: within 3 sigma of the base-to-end-effector noise.
     scale = 3.0 * cfg.learner.threshold_scale
@@ -318,7 +317,7 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
 
     errors_t, errors_r, within, scored, last_link, valid, sampled, recalled, update_s = [], [], [], [], [], [], [], [], []
     in_use = []  # the structure's model ids after each sample
-    created_before = []  # local models created before each sample
+    newest_before_fault = -1  # the newest model's id at the first event (ids count up, stable for a model's life)
     events = list(sc.event_times)
     blocked_at: dict = {}
     for t in range(sc.samples):
@@ -330,7 +329,8 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
         if ok:
             predicted = scheme.predict(q)[ee]
             et, er = bodyscheme.transform_error(predicted, bodyscheme.relative_transform(observed[0], observed[ee]))
-        created_before.append(created)
+        if t == events[0]:
+            newest_before_fault = max(scheme.model_ids())
         t0 = time.perf_counter()
         report = scheme.observe(q, observed)
         update_s.append(time.perf_counter() - t0)
@@ -344,7 +344,6 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
         valid.append(scheme.structure_valid)
         in_use.append(sorted(e.model for e in structure))
         sampled.append(report.models_sampled)
-        created += report.models_sampled
         recalled.append(report.models_recalled)
 
     recovery, recovered, detection = [], [], []
@@ -368,7 +367,7 @@ def run_failure(cfg: BodySchemeExperimentConfig, robot: Robot, noise: dict) -> d
     # counts that whole interval.
     first, span = events[0], bounds[1] - events[0]
     new_sampled = next((t - first for t in range(first, bounds[1]) if sampled[t] > 0), span)
-    new_in_use = next((t - first for t in range(first, bounds[1]) if max(in_use[t]) >= created_before[first]), span)
+    new_in_use = next((t - first for t in range(first, bounds[1]) if max(in_use[t]) > newest_before_fault), span)
     metrics = {
         "detected_after_failure": detection[0],
         "new_model_sampled_after_failure": new_sampled, "new_model_in_use_after_failure": new_in_use,

@@ -3,9 +3,10 @@ person guiding the arm would give them, recorded through the joint encoders.
 
 A demonstration is a smooth hand path through one via point (over the box's
 rim nearest the start; above the piece, or in front of it when the start is
-more than ``teacher.front_reach_m`` nearer the robot than the piece), followed with a minimum-jerk time profile
-and turned into joint angles by inverse kinematics whose redundancy drifts
-from the start posture to the teacher's final posture. It is executed on the
+more than ``teacher.front_reach_m`` nearer the robot than the piece),
+followed with a minimum-jerk time profile and turned into joint angles by
+inverse kinematics whose redundancy drifts from the start posture to the
+teacher's final posture. It is executed on the
 plant (the teacher moves the arm; a demonstration that fails its own task is
 counted and kept out), the encoders are read at every control step, the
 joint angles mapped to end-effector positions by forward kinematics (the

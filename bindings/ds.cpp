@@ -10,6 +10,7 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -135,6 +136,14 @@ void bind_mixture(py::module_& m) {
       [](const RowMajor& X, const GaussianMixtureConfig& config) { return fit_gaussian_mixture(X, config); },
       py::arg("X"), py::arg("config") = GaussianMixtureConfig(),
       "EM fit of the rows of X (N, D) with k-means++ seeding (gaussian_mixture.h).");
+  m.def(
+      "fit_gaussian_mixture_by_progress",
+      [](const RowMajor& X, const Vector& progress, const GaussianMixtureConfig& config) {
+        return fit_gaussian_mixture_by_progress(X, progress, config);
+      },
+      py::arg("X"), py::arg("progress"), py::arg("config") = GaussianMixtureConfig(),
+      "EM fit of the rows of X (N, D) from the time-based start: row n in component floor(progress[n] K), "
+      "progress in [0, 1] (gaussian_mixture.h).");
 
   py::class_<BicSelection>(m, "BicSelection", "fit_gaussian_mixture_bic's result.")
       .def_property_readonly("model", [](const BicSelection& s) { return GaussianMixture(*s.model); }, "the winner")
@@ -142,11 +151,14 @@ void bind_mixture(py::module_& m) {
       .def_readonly("n_components", &BicSelection::n_components, "the winner's K");
   m.def(
       "fit_gaussian_mixture_bic",
-      [](const RowMajor& X, Index max_components, const GaussianMixtureConfig& config) {
-        return fit_gaussian_mixture_bic(X, max_components, config);
+      [](const RowMajor& X, Index max_components, const GaussianMixtureConfig& config,
+         const std::optional<Vector>& progress) {
+        return fit_gaussian_mixture_bic(X, max_components, config, progress ? *progress : Vector());
       },
       py::arg("X"), py::arg("max_components"), py::arg("config") = GaussianMixtureConfig(),
-      "Fits K = 1 .. max_components (config but its n_components) and keeps the smallest BIC.");
+      py::arg("progress") = py::none(),
+      "Fits K = 1 .. max_components (config but its n_components) and keeps the smallest BIC; with progress "
+      "(one value in [0, 1] per row) each K from the time-based start (fit_gaussian_mixture_by_progress).");
 }
 
 void bind_regression(py::module_& m) {

@@ -4,7 +4,7 @@
 # (controller.time_scale, teacher.clearance_m, the start grid) were chosen on
 # seed 0, whose sweeps are kept as tuning_*; the grasp preset's time_scale on
 # seeds 0 and 11-17 (tuning_time_scale_grasp_seeds11_18 keeps part of it) and
-# teacher.front_reach_m on seeds 11-18. About 45 min
+# teacher.front_reach_m and model.initialisation on seeds 11-18. About 50 min
 # on this project's 2-core machine with 2 workers. Then:
 #   myoctl report docs/results --out /tmp/report.html --readme README.md
 set -euo pipefail
@@ -21,19 +21,27 @@ done
 # The grasp tuning sweeps with FRONT_OLD were made before teacher.front_reach_m was chosen (the
 # teacher then came from the front from 3 cm behind the piece on): they run at that setting, as they
 # were chosen; the last two sweeps chose it and checked the time scale at it.
-FRONT_OLD="--set teacher.front_reach_m=0.03"
-$M sweep ds_reaching --preset box --grid controller.time_scale=4,8,12,16 --seeds 1 --first-seed 0 $W \
+# Every tuning sweep before the last one was made before model.initialisation was chosen (EM then
+# started from k-means++ seeds): they run at that setting (INIT_OLD).
+INIT_OLD="--set model.initialisation=kmeans++"
+FRONT_OLD="--set teacher.front_reach_m=0.03 $INIT_OLD"
+$M sweep ds_reaching --preset box $INIT_OLD --grid controller.time_scale=4,8,12,16 --seeds 1 --first-seed 0 $W \
   --out $D/tuning_time_scale_box
 $M sweep ds_reaching --preset grasp $FRONT_OLD --grid controller.time_scale=4,8,12,16 --seeds 1 --first-seed 0 $W \
   --out $D/tuning_time_scale_grasp
 $M sweep ds_reaching --preset grasp $FRONT_OLD --grid controller.time_scale=8,10,12 --seeds 8 --first-seed 11 $W \
   --out $D/tuning_time_scale_grasp_seeds11_18
-$M sweep ds_reaching --preset box --grid model.max_components=8,16 --seeds 1 --first-seed 0 $W \
+$M sweep ds_reaching --preset box $INIT_OLD --grid model.max_components=8,16 --seeds 1 --first-seed 0 $W \
   --out $D/tuning_max_components_box
 $M sweep ds_reaching --preset grasp $FRONT_OLD --grid model.max_components=4,8,12,16 --seeds 1 --first-seed 0 $W \
   --out $D/tuning_max_components_grasp
-$M sweep ds_reaching --preset grasp --grid teacher.front_reach_m=0.0,0.03,0.06,0.09 --seeds 8 --first-seed 11 $W \
+$M sweep ds_reaching --preset grasp $INIT_OLD --grid teacher.front_reach_m=0.0,0.03,0.06,0.09 --seeds 8 --first-seed 11 $W \
   --out $D/tuning_front_reach_grasp_seeds11_18
 # The time scale checked again at the chosen front_reach_m (10 kept).
-$M sweep ds_reaching --preset grasp --grid controller.time_scale=8,10,12 --seeds 8 --first-seed 11 $W \
+$M sweep ds_reaching --preset grasp $INIT_OLD --grid controller.time_scale=8,10,12 --seeds 8 --first-seed 11 $W \
   --out $D/tuning_time_scale_grasp_front9_seeds11_18
+# EM's start for the task models, chosen last (time kept), on the grasp tuning seeds and the box's seed 0.
+$M sweep ds_reaching --preset grasp --grid model.initialisation=time,kmeans++ --seeds 8 --first-seed 11 $W \
+  --out $D/tuning_initialisation_grasp_seeds11_18
+$M sweep ds_reaching --preset box --grid model.initialisation=time,kmeans++ --seeds 1 --first-seed 0 $W \
+  --out $D/tuning_initialisation_box

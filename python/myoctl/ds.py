@@ -1,5 +1,6 @@
 """Dynamical-system task models (C++ ``myoctl::ds``, the ds_reaching paper,
-Hersch et al.): Gaussian mixture models fitted by EM with k-means++ seeding,
+Hersch et al.): Gaussian mixture models fitted by EM with k-means++ seeding
+or from slices of the demonstrations' time (the time-based start),
 a covariance floor that keeps every covariance positive definite and the
 number of components chosen by BIC, and Gaussian mixture regression with its
 conditional covariance and the Jacobian of its mean; the velocity and
@@ -16,6 +17,7 @@ from ._core.ds import (  # noqa: F401
     TaskModelKind,
     fit_gaussian_mixture,
     fit_gaussian_mixture_bic,
+    fit_gaussian_mixture_by_progress,
 )
 
 __all__ = [
@@ -29,4 +31,5 @@ __all__ = [
     "TaskModelKind",
     "fit_gaussian_mixture",
     "fit_gaussian_mixture_bic",
+    "fit_gaussian_mixture_by_progress",
 ]

@@ -179,3 +179,45 @@ def test_em_does_not_depend_on_the_units_of_each_dimension():
     np.testing.assert_allclose(a.responsibilities(X), b.responsibilities(X * s), atol=1e-6)
     np.testing.assert_allclose(a.log_likelihood(X) - len(X) * np.log(s).sum(), b.log_likelihood(X * s),
                                rtol=1e-7)
+
+
+def numpy_em_from_labels(X, labels, K, floor, iterations):
+    """The reference: EM on the MAP objective (gaussian_mixture.h's floor, Psi = floor (N / K) diag(var)) from
+    a hard assignment, in plain numpy."""
+    N, D = X.shape
+    psi = floor * (N / K) * np.diag(X.var(axis=0))
+    R = np.eye(K)[labels]
+    for _ in range(iterations):
+        nk = R.sum(axis=0)
+        means = R.T @ X / nk[:, None]
+        covs = np.array([((R[:, k, None] * (X - means[k])).T @ (X - means[k]) + psi) / nk[k] for k in range(K)])
+        logp = np.column_stack([
+            np.log(nk[k] / N) - 0.5 * np.einsum("nd,de,ne->n", X - means[k], np.linalg.inv(covs[k]), X - means[k])
+            - 0.5 * np.linalg.slogdet(2 * np.pi * covs[k])[1] for k in range(K)])
+        R = np.exp(logp - logp.max(axis=1, keepdims=True))
+        R /= R.sum(axis=1, keepdims=True)
+    return nk / N, means, covs
+
+
+def test_the_time_based_start_is_em_from_the_slices_of_the_motions():
+    # Two demonstrations of one curve (time in steps, position in m): the components start as slices of time.
+    rng = np.random.default_rng(5)
+    t = np.arange(0.0, 200.0)
+    X = np.vstack([np.column_stack([t, 0.1 * np.sin(t / 40.0) + 0.003 * rng.standard_normal(len(t))])
+                   for _ in range(2)])
+    progress = np.tile(t / t[-1], 2)
+    K, floor = 4, 1e-3
+    cfg = ds.GaussianMixtureConfig(n_components=K, covariance_floor=floor, tolerance=0.0, max_iterations=30)
+    ours = ds.fit_gaussian_mixture_by_progress(X, progress, cfg)
+    labels = np.minimum((progress * K).astype(int), K - 1)
+    weights, means, covs = numpy_em_from_labels(X, labels, K, floor, 31)  # the first M-step and 30 iterations
+    np.testing.assert_allclose(ours.means, means, rtol=1e-7, atol=1e-9)
+    np.testing.assert_allclose(ours.weights, weights, rtol=1e-7)
+    np.testing.assert_allclose(ours.covariances, covs, rtol=1e-6, atol=1e-12)
+    assert np.all(np.diff(ours.means[:, 0]) > 0)  # component k stays the k-th stretch of time
+    sel = ds.fit_gaussian_mixture_bic(X, 5, cfg, progress=progress)
+    assert sel.model.n_components == sel.n_components
+    with pytest.raises(ValueError, match="progress"):
+        ds.fit_gaussian_mixture_by_progress(X, progress[:10], cfg)
+    with pytest.raises(ValueError, match="progress"):
+        ds.fit_gaussian_mixture_bic(X, 2, cfg, progress=progress + 1.0)

@@ -49,14 +49,45 @@ def test_the_box_check_judges_where_the_object_falls():
     q_box, err = scene.ik(scene.target(), scene.home, posture=scene.home)
     assert err < 2e-3
     scene.go_to(q_box)
-    assert scene.judge(False, scene.piece_position(), hold=q_box)["success"]
+    out = scene.judge((False, False), scene.piece_position(), hold=q_box)
+    assert out["success"] and out["success_object"]
     scene.restore()
     scene.go_to(scene.home)
-    out = scene.judge(False, scene.piece_position(), hold=scene.home)
-    assert not out["object_in_box"] and not out["success"]
+    out = scene.judge((False, False), scene.piece_position(), hold=scene.home)
+    assert not out["object_in_box"] and not out["success"] and not out["success_object"]
     scene.restore()
     scene.go_to(q_box)
-    assert not scene.judge(True, scene.piece_position(), hold=q_box)["success"]  # it touched the box on the way
+    out = scene.judge((True, False), scene.piece_position(), hold=q_box)  # the object touched the box on the way
+    assert not out["success"] and not out["success_object"]
+    scene.restore()
+    scene.go_to(q_box)
+    out = scene.judge((False, True), scene.piece_position(), hold=q_box)  # the palm brushed a wall, the object not
+    assert not out["success"] and out["success_object"], out
+
+
+def test_box_contacts_are_told_apart_object_from_arm():
+    scene = sc.Scene(dr.PRESETS["box"], 0)
+    scene.restore()
+    assert scene.task_contact() == (False, False)  # the object held in the hand at home, clear of the box
+
+    class Contacts:  # the plant's contact list, as given
+        def __init__(self, pairs):
+            self.pairs = pairs
+
+        def contact_pairs(self):
+            return self.pairs
+
+    plant = scene.plant
+    cases = {(("box_wall_nx", "hand_geom"),): (False, True), (("object_geom", "box_floor"),): (True, False),
+             (("thumb", "box_wall_py"), ("box_floor", "object_geom")): (True, True),
+             (("table_top", "object_geom"), ("table_top", "hand_geom")): (False, False)}
+    for pairs, expected in cases.items():
+        scene.plant = Contacts(list(pairs))
+        assert scene.task_contact() == expected, pairs
+    scene.plant = plant
+    grasp = sc.Scene(dr.PRESETS["grasp"], 0)
+    grasp.plant = Contacts([("box_wall_nx", "hand_geom")])
+    assert grasp.task_contact() == (False, False)  # the grasp task is judged at its end only
 
 
 def test_the_grasp_check_needs_the_piece_between_thumb_and_fingers_and_standing():
@@ -76,14 +107,14 @@ def test_the_grasp_check_needs_the_piece_between_thumb_and_fingers_and_standing(
         scene.plant.step(q)
     for _ in range(50):
         scene.plant.step(q_grasp)
-    out = scene.judge(False, piece0)
-    assert out["between_thumb_and_fingers"] and out["success"], out
+    out = scene.judge((False, False), piece0)
+    assert out["between_thumb_and_fingers"] and out["success"] and out["success_object"], out
     # Driven straight from home in joint space: the hand sweeps through the piece.
     scene.restore()
     scene.drive_to(q_grasp, 100)
     for _ in range(50):
         scene.plant.step(q_grasp)
-    assert not scene.judge(False, piece0)["success"]
+    assert not scene.judge((False, False), piece0)["success"]
 
 
 def test_a_run_measures_three_controllers_and_is_deterministic(box_run):
@@ -91,6 +122,8 @@ def test_a_run_measures_three_controllers_and_is_deterministic(box_run):
     for kind in ("velocity", "acceleration", "attractor"):
         assert 0.0 <= m[f"{kind}_success_rate"] <= 1.0
         assert m[f"{kind}_successes"] == round(m[f"{kind}_success_rate"] * m["starts"])
+        # The literal reading (only the object must not touch the box) accepts every strict success.
+        assert m[f"{kind}_object_success_rate"] >= m[f"{kind}_success_rate"]
     assert m["starts"] == 2 and m["demonstrations"] == 4
     assert 1 <= m["acceleration_components"] <= 4
     traces = box_run["traces"]
@@ -98,6 +131,26 @@ def test_a_run_measures_three_controllers_and_is_deterministic(box_run):
     assert traces["attractor"][0]["gamma"][0] == 0.0
     again = dr.run(small(dr.PRESETS["box"]), seed=3)
     assert again["metrics"] == m
+
+
+def test_the_task_models_em_starts_from_the_configured_initialisation():
+    from myoctl import ds
+    from myoctl.experiments.ds_reaching.model import fit, rows
+    from myoctl.experiments.ds_reaching.run import demonstrations
+
+    cfg = small(dr.PRESETS["box"])
+    scene = sc.Scene(cfg, 3)
+    scene.restore()
+    demos = demonstrations(scene, np.random.default_rng(3))
+    X, progress = rows(demos, "acceleration", cfg.model.row_stride)
+    assert progress[0] == 0.0 and 0.98 < progress.max() <= 1.0 and len(progress) == len(X)
+    gmm_cfg = ds.GaussianMixtureConfig(covariance_floor=cfg.model.covariance_floor, seed=3)
+    for init, expected in (("time", ds.fit_gaussian_mixture_bic(X, cfg.model.max_components, gmm_cfg,
+                                                                 progress=progress)),
+                           ("kmeans++", ds.fit_gaussian_mixture_bic(X, cfg.model.max_components, gmm_cfg))):
+        got = fit(with_overrides(cfg, {"model.initialisation": init}), demos, 3).mixtures["acceleration"]
+        np.testing.assert_array_equal(got.means, expected.model.means, err_msg=init)
+    assert dr.PRESETS["grasp"].model.initialisation == "time" and dr.PRESETS["box"].model.initialisation == "time"
 
 
 def test_config_rejects_bad_values_by_key():

@@ -362,15 +362,21 @@ std::unique_ptr<GaussianMixture> GaussianMixture::load(const std::string& path) 
   return model;
 }
 
-GaussianMixture fit_gaussian_mixture(const MatrixRef& X, const GaussianMixtureConfig& config) {
-  validate(config);
-  check_finite("X", X);
-  check_at_least("X rows", X.rows(), 2);
-  check_at_least("X columns", X.cols(), 1);
+namespace {
+
+struct EmFit {
+  std::optional<GaussianMixture> model;  // in the units of X
+  std::vector<double> history;           // the objective per iteration, in the units of X
+  bool converged = false;
+};
+
+// EM on the rows of X scaled to unit variance per dimension, from each hard
+// assignment that next_labels() gives (n_starts of them; the highest
+// objective is kept), mapped back to the units of X.
+template <class NextLabels>
+EmFit fit_from_starts(const MatrixRef& X, const GaussianMixtureConfig& config, Index n_starts,
+                                NextLabels next_labels) {
   const Index N = X.rows(), K = config.n_components;
-  if (K > N) {
-    throw_argument_error("n_components", std::to_string(K) + " components for " + std::to_string(N) + " rows of X");
-  }
   // EM runs on the rows scaled to unit variance per dimension, Z = (X - m) / s,
   // and the model is mapped back (mean m + s mu_z, covariance S Sigma_z S):
   // the same fit (EM and the floor are affine-equivariant: the floor is
@@ -386,11 +392,10 @@ GaussianMixture fit_gaussian_mixture(const MatrixRef& X, const GaussianMixtureCo
   const Vector psi = Vector::Constant(X.cols(), config.covariance_floor * (static_cast<double>(N) / static_cast<double>(K)));
   const double log_jacobian = static_cast<double>(N) * scale.array().log().sum();
 
-  Rng rng(config.seed);
-  std::optional<GaussianMixture> best;
+  EmFit best;
   double best_objective = -std::numeric_limits<double>::infinity();
-  for (Index init = 0; init < config.n_init; ++init) {
-    const std::vector<Index> labels = kmeans_labels(Z, K, config.kmeans_iterations, rng);
+  for (Index start = 0; start < n_starts; ++start) {
+    const std::vector<Index> labels = next_labels(Z);
     Matrix R = Matrix::Zero(N, K);
     for (Index n = 0; n < N; ++n) R(n, labels[static_cast<std::size_t>(n)]) = 1.0;
     EmRun em(Z, psi, K);
@@ -413,18 +418,71 @@ GaussianMixture fit_gaussian_mixture(const MatrixRef& X, const GaussianMixtureCo
       }
     }
     if (!std::isfinite(objective)) throw std::runtime_error("fit_gaussian_mixture: EM reached a non-finite objective");
-    if (!best || objective > best_objective) {
+    if (!best.model || objective > best_objective) {
       best_objective = objective;
-      best = in_data_units(model, centre, scale);
+      best.model = in_data_units(model, centre, scale);
       for (double& h : history) h -= log_jacobian;
-      best->history_ = std::move(history);
-      best->converged_ = converged;
+      best.history = std::move(history);
+      best.converged = converged;
     }
   }
-  return std::move(*best);
+  return best;
 }
 
-BicSelection fit_gaussian_mixture_bic(const MatrixRef& X, Index max_components, const GaussianMixtureConfig& config) {
+void check_fit_arguments(const MatrixRef& X, const GaussianMixtureConfig& config) {
+  validate(config);
+  check_finite("X", X);
+  check_at_least("X rows", X.rows(), 2);
+  check_at_least("X columns", X.cols(), 1);
+  if (config.n_components > X.rows()) {
+    throw_argument_error("n_components", std::to_string(config.n_components) + " components for " +
+                                             std::to_string(X.rows()) + " rows of X");
+  }
+}
+
+}  // namespace
+
+GaussianMixture fit_gaussian_mixture(const MatrixRef& X, const GaussianMixtureConfig& config) {
+  check_fit_arguments(X, config);
+  Rng rng(config.seed);
+  EmFit fit = fit_from_starts(X, config, config.n_init, [&](const Matrix& Z) {
+    return kmeans_labels(Z, config.n_components, config.kmeans_iterations, rng);
+  });
+  fit.model->history_ = std::move(fit.history);
+  fit.model->converged_ = fit.converged;
+  return std::move(*fit.model);
+}
+
+GaussianMixture fit_gaussian_mixture_by_progress(const MatrixRef& X, const VectorRef& progress,
+                                                 const GaussianMixtureConfig& config) {
+  check_fit_arguments(X, config);
+  check_size("progress", progress.size(), X.rows());
+  check_finite("progress", progress);
+  check_in_range("progress", progress.minCoeff(), 0.0, 1.0);
+  check_in_range("progress", progress.maxCoeff(), 0.0, 1.0);
+  const Index K = config.n_components;
+  std::vector<Index> labels(static_cast<std::size_t>(X.rows()));
+  std::vector<Index> count(static_cast<std::size_t>(K), 0);
+  for (Index n = 0; n < X.rows(); ++n) {
+    const Index k = std::min(static_cast<Index>(progress[n] * static_cast<double>(K)), K - 1);
+    labels[static_cast<std::size_t>(n)] = k;
+    ++count[static_cast<std::size_t>(k)];
+  }
+  for (Index k = 0; k < K; ++k) {
+    if (count[static_cast<std::size_t>(k)] == 0) {
+      throw_argument_error("progress", "no row in slice " + std::to_string(k) + " of " + std::to_string(K) +
+                                           " ([" + std::to_string(static_cast<double>(k) / K) + ", " +
+                                           std::to_string(static_cast<double>(k + 1) / K) + "))");
+    }
+  }
+  EmFit fit = fit_from_starts(X, config, 1, [&](const Matrix&) { return labels; });
+  fit.model->history_ = std::move(fit.history);
+  fit.model->converged_ = fit.converged;
+  return std::move(*fit.model);
+}
+
+BicSelection fit_gaussian_mixture_bic(const MatrixRef& X, Index max_components, const GaussianMixtureConfig& config,
+                                      const Vector& progress) {
   check_at_least("max_components", max_components, 1);
   check_finite("X", X);
   check_at_least("X rows", X.rows(), 2);
@@ -438,7 +496,8 @@ BicSelection fit_gaussian_mixture_bic(const MatrixRef& X, Index max_components, 
   for (Index K = 1; K <= max_components; ++K) {
     GaussianMixtureConfig c = config;
     c.n_components = K;
-    auto model = std::make_unique<GaussianMixture>(fit_gaussian_mixture(X, c));
+    auto model = std::make_unique<GaussianMixture>(progress.size() == 0 ? fit_gaussian_mixture(X, c)
+                                                                         : fit_gaussian_mixture_by_progress(X, progress, c));
     const double b = model->bic(X);
     out.bic.push_back(b);
     if (b < best) {

@@ -188,6 +188,71 @@ TEST(GaussianMixture, RejectsBadArgumentsByName) {
   EXPECT_THROW(GaussianMixture(Vector::Constant(2, 0.4), Matrix::Zero(2, 2), {asym, asym}), std::invalid_argument);
 }
 
+// Demonstration-like rows: four blobs visited in turn along a motion, row n's
+// progress through it in [0, 1] (blob b holds progress in [b / 4, (b + 1) / 4)).
+struct Motion {
+  Matrix X;
+  Vector progress;
+};
+Motion four_blobs_in_turn(Index per_blob, std::uint64_t seed) {
+  Rng rng(seed);
+  const double centres[4][2] = {{0.0, 0.0}, {5.0, 0.5}, {5.5, 5.0}, {0.5, 5.5}};
+  Motion m{Matrix(4 * per_blob, 2), Vector(4 * per_blob)};
+  for (Index b = 0; b < 4; ++b) {
+    for (Index i = 0; i < per_blob; ++i) {
+      const Index n = b * per_blob + i;
+      m.X.row(n) << centres[b][0] + 0.5 * rng.normal(), centres[b][1] + 0.5 * rng.normal();
+      m.progress[n] = (static_cast<double>(b) + (static_cast<double>(i) + 0.5) / static_cast<double>(per_blob)) / 4.0;
+    }
+  }
+  return m;
+}
+
+TEST(GaussianMixture, TheTimeBasedStartKeepsTheMotionsOrder) {
+  const Motion m = four_blobs_in_turn(150, 21);
+  const GaussianMixture fit = fit_gaussian_mixture_by_progress(m.X, m.progress, config(4));
+  // Component k starts as slice k of the motions and, the blobs being apart, stays on blob k.
+  for (Index k = 0; k < 4; ++k) {
+    const Vector slice_mean = m.X.middleRows(k * 150, 150).colwise().mean().transpose();
+    EXPECT_LT((fit.means().row(k).transpose() - slice_mean).norm(), 0.05) << k;
+    EXPECT_NEAR(fit.weights()[k], 0.25, 0.01) << k;
+  }
+  const std::vector<double>& h = fit.history();
+  ASSERT_GE(h.size(), 2u);
+  for (std::size_t t = 1; t < h.size(); ++t) EXPECT_GE(h[t], h[t - 1] - 1e-10 * std::abs(h[t - 1])) << t;
+  // Deterministic: the k-means++ settings do not enter.
+  GaussianMixtureConfig other = config(4, 99);
+  other.n_init = 7;
+  const GaussianMixture again = fit_gaussian_mixture_by_progress(m.X, m.progress, other);
+  EXPECT_EQ(again.means(), fit.means());
+  // BIC over the time-based fits finds the four blobs.
+  const BicSelection s = fit_gaussian_mixture_bic(m.X, 6, config(1), m.progress);
+  EXPECT_EQ(s.n_components, 4);
+  EXPECT_NEAR(s.model->bic(m.X), s.bic[3], 1e-6 * std::abs(s.bic[3]));
+}
+
+TEST(GaussianMixture, TheTimeBasedStartRejectsBadProgressByName) {
+  const Motion m = four_blobs_in_turn(20, 22);
+  const auto message = [&](const Vector& progress, Index K) {
+    try {
+      fit_gaussian_mixture_by_progress(m.X, progress, config(K));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(m.progress.head(10), 2).find("progress"), std::string::npos);
+  Vector p = m.progress;
+  p[3] = 1.5;
+  EXPECT_NE(message(p, 2).find("progress"), std::string::npos);
+  p[3] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(message(p, 2).find("progress"), std::string::npos);
+  // Every slice must hold a row: all progress in the first half leaves slice 1 of 2 empty.
+  const std::string empty = message(0.49 * m.progress, 2);
+  EXPECT_NE(empty.find("progress: no row in slice 1 of 2"), std::string::npos) << empty;
+  EXPECT_EQ(message(m.progress, 4), "no error");
+}
+
 TEST(GaussianMixture, SavesAndLoadsExactly) {
   const GaussianMixture g = fit_gaussian_mixture(truth().sample(200, 14), config(3));
   const std::string path = test::scratch_path("gaussian_mixture.bin");

@@ -5,7 +5,8 @@
 //
 // Density: p(x) = sum_k w_k N(x | mu_k, Sigma_k), K components in D dimensions.
 //
-// Fitting (fit_gaussian_mixture): k-means++ seeding (optionally followed by
+// Fitting (fit_gaussian_mixture; fit_gaussian_mixture_by_progress starts
+// from slices of the motions instead, below): k-means++ seeding (optionally followed by
 // Lloyd iterations) on the data scaled to unit variance per dimension (so
 // that a time axis counted in hundreds of steps does not outweigh positions
 // in metres), a hard assignment to the nearest seed to start, then EM on the
@@ -116,6 +117,8 @@ class GaussianMixture {
 
  private:
   friend GaussianMixture fit_gaussian_mixture(const MatrixRef& X, const GaussianMixtureConfig& config);
+  friend GaussianMixture fit_gaussian_mixture_by_progress(const MatrixRef& X, const VectorRef& progress,
+                                                          const GaussianMixtureConfig& config);
   void factorise();  // cholesky_, log_norm_ from covariances_; throws if one is not positive definite
 
   Vector weights_;
@@ -137,13 +140,27 @@ double gaussian_log_normaliser(const Matrix& L);
 // than components, values too large to square) or the config field.
 GaussianMixture fit_gaussian_mixture(const MatrixRef& X, const GaussianMixtureConfig& config);
 
+// Time-based initialisation, for demonstrations (Calinon's, as in PbDlib's
+// init_GMM_timeBased): EM starts once from the hard assignment of row n to
+// component min(floor(progress_n K), K - 1), progress_n in [0, 1] how far
+// through its motion row n lies; the components start as consecutive slices
+// of the motions instead of k-means++ clusters. Deterministic:
+// config.n_init, kmeans_iterations and seed are not used. Throws as
+// fit_gaussian_mixture, and naming progress (its size is not X's rows, a
+// value outside [0, 1] or not finite, a slice with no row).
+GaussianMixture fit_gaussian_mixture_by_progress(const MatrixRef& X, const VectorRef& progress,
+                                                 const GaussianMixtureConfig& config);
+
 // The BIC choice of K in 1 .. max_components (each fitted with `config` but
 // its n_components): the winner, and the BIC of every K tried (bic[K - 1]).
+// With progress (one value per row of X) every K is fitted by
+// fit_gaussian_mixture_by_progress; empty: by fit_gaussian_mixture.
 struct BicSelection {
   std::unique_ptr<GaussianMixture> model;
   std::vector<double> bic;
   Index n_components = 0;
 };
-BicSelection fit_gaussian_mixture_bic(const MatrixRef& X, Index max_components, const GaussianMixtureConfig& config);
+BicSelection fit_gaussian_mixture_bic(const MatrixRef& X, Index max_components, const GaussianMixtureConfig& config,
+                                      const Vector& progress = Vector());
 
 }  // namespace myoctl::ds

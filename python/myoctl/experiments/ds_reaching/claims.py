@@ -19,6 +19,9 @@ _SUCCESS_NOTE = ("successes over the start grid (24 box / 21 grasp starts spread
                  "thumb and fingers, tilted < 15 deg, moved < 2 cm. Our scripted teacher, our arm4_reach scene; "
                  "the paper's constants (alpha 0.12, beta 0.06, alpha_gamma 0.06) over controller.time_scale "
                  "control steps (the paper gives no time unit). Mean over the seeds")
+_OBJECT_NOTE = ("the paper's 'without touching its walls' read literally, a second row: a box success needs only "
+                "that the object did not touch the box (the arm may; under it the attractor alone, whose arm sweeps "
+                "into the box, succeeds often: see attractor_object_success_rate). ")
 _TASK = {"box": "putting the object into the box", "grasp": "reaching to grasp the chess piece"}
 
 
@@ -36,6 +39,12 @@ def _success_claims() -> tuple:
                          f"{model}_success_rate", relation, k / n, where={"task": task, "preset": task},
                          protocol=_SUCCESS_NOTE, unit="success rate",
                          also=(f"{model}_successes", "starts", 1)))
+        if task == "box":
+            out.append(Claim(f"box_{model}_success_object", statement + " (only the object must not touch the "
+                             "box)", f"{k}/{n} = {PAPER_PERCENT[(task, model)]} %",
+                             f"{model}_object_success_rate", relation, k / n, where={"task": task, "preset": task},
+                             protocol=_OBJECT_NOTE + _SUCCESS_NOTE, unit="success rate",
+                             also=(f"{model}_object_successes", "starts", 1)))
     out.append(Claim("grasp_acceleration_beats_velocity",
                      "the acceleration model copes with new starts where the velocity model does not (grasp)",
                      "86 % vs 24 %", "acceleration_success_rate", ">", 0.05, kind="beats_metric",

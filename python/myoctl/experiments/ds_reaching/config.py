@@ -66,6 +66,14 @@ class ModelConfig(Config):
     target_max_components: int = setting(3, unit="components", range="[1, 10]",
                                          doc="the GMR of the final arm configuration against the target location: "
                                              "K by BIC among 1..this")
+    initialisation: str = setting("time", choices=("time", "kmeans++"),
+                                  doc="how EM starts for the task models: time = the time-based start (component "
+                                      "k from the k-th of K equal slices of every demonstration's time, "
+                                      "Calinon's initialisation as in PbDlib); kmeans++ = k-means++ seeding, "
+                                      "best of three. The paper does not say; time was chosen on the grasp tuning "
+                                      "seeds 11-18 (acceleration model: 0.863 against 0.768 of 21 starts, "
+                                      "tuning_initialisation_grasp_seeds11_18), the box's seed 0 the same (24 of 24 "
+                                      "either way)")
     covariance_floor: float = setting(1e-4, range="(0, 1)",
                                       doc="the EM's covariance floor, a fraction of each dimension's variance")
     row_stride: int = setting(2, unit="steps", range="[1, 50]",

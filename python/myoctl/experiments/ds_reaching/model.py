@@ -27,15 +27,18 @@ class Models:
         return np.asarray(self.target_gmr.predict(np.asarray(target, float)), float)
 
 
-def rows(demos, kind: str, stride: int) -> np.ndarray:
-    out = []
+def rows(demos, kind: str, stride: int) -> tuple[np.ndarray, np.ndarray]:
+    """The task model's rows over the demonstrations (every stride-th step) and each row's progress through
+    its demonstration in [0, 1] (for EM's time-based start)."""
+    out, progress = [], []
     for d in demos:
         k = np.arange(0, len(d.x), stride)
         if kind == "velocity":
             out.append(np.column_stack([k.astype(float), d.x_d[k]]))
         else:
             out.append(np.column_stack([d.x[k] - d.target, d.x_d[k], d.x_dd[k]]))
-    return np.vstack(out)
+        progress.append(k / max(len(d.x) - 1, 1))
+    return np.vstack(out), np.concatenate(progress)
 
 
 def fit(cfg: DsReachingConfig, demos, seed: int) -> Models:
@@ -46,7 +49,9 @@ def fit(cfg: DsReachingConfig, demos, seed: int) -> Models:
     task, comps, secs, mixtures = {}, {}, {}, {}
     for kind, enum in (("velocity", ds.TaskModelKind.VELOCITY), ("acceleration", ds.TaskModelKind.ACCELERATION)):
         t0 = time.perf_counter()
-        sel = ds.fit_gaussian_mixture_bic(rows(demos, kind, m.row_stride), m.max_components, gmm_cfg)
+        X, progress = rows(demos, kind, m.row_stride)
+        sel = ds.fit_gaussian_mixture_bic(X, m.max_components, gmm_cfg,
+                                          progress=progress if m.initialisation == "time" else None)
         secs[kind] = time.perf_counter() - t0
         task[kind] = ds.TaskModel(sel.model, enum, 3, m.tau)
         comps[kind] = int(sel.n_components)

@@ -76,7 +76,7 @@ def reproduce(scene: Scene, models: Models, kind: str, q0: np.ndarray, mod: ds.R
     theta = np.asarray(p.ground_truth().joint_positions, float).copy()
     theta_d = np.zeros(4)
     mod.reset()
-    touched = False
+    touched = np.zeros(2, bool)  # the object, the arm: touched the box (box task)
     X, G, T = [], [], []
     still = 0  # consecutive steps the end effector moved less than rest_step_m
     for k in range(c.steps + c.settle_max_steps):
@@ -140,10 +140,14 @@ def run(cfg: DsReachingConfig, seed: int = 0, hooks: dict | None = None) -> dict
         ok = [r["success"] for r in results]
         metrics[f"{kind}_success_rate"] = float(np.mean(ok))
         metrics[f"{kind}_successes"] = int(np.sum(ok))
+        if cfg.task == "box":  # the paper's criterion read literally (scene.judge)
+            by_object = [r["success_object"] for r in results]
+            metrics[f"{kind}_object_success_rate"] = float(np.mean(by_object))
+            metrics[f"{kind}_object_successes"] = int(np.sum(by_object))
         metrics[f"{kind}_ended"] = int(sum(r["ended"] for r in results))
         if kind in models.components:
             metrics[f"{kind}_components"] = models.components[kind]
-        keys = [k for k in results[0] if k not in ("path", "gamma", "targets", "success")]
+        keys = [k for k in results[0] if k not in ("path", "gamma", "targets", "success", "success_object")]
         metrics[f"{kind}_detail"] = {k: [r[k] for r in results] for k in keys}
         traces[kind] = [{"path": r["path"], "gamma": r["gamma"], "targets": r["targets"], "success": r["success"]}
                         for r in results]

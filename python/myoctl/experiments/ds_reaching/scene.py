@@ -142,36 +142,44 @@ class Scene:
             self.plant.step((1 - s) * q0 + s * np.asarray(q, float))
 
     # -- success ----------------------------------------------------------
-    def touches_box(self) -> bool:
-        """Any contact of the arm, the hand or the carried object with the box."""
+    def touches_box(self) -> tuple[bool, bool]:
+        """Whether the carried object, and whether the arm or the hand, is in contact with the box."""
+        obj = arm = False
         for a, b in self.plant.contact_pairs():
-            if (a.startswith("box_") and (b in HAND_GEOMS or b == "object_geom")) or \
-               (b.startswith("box_") and (a in HAND_GEOMS or a == "object_geom")):
-                return True
-        return False
+            other = b if a.startswith("box_") else a if b.startswith("box_") else None
+            obj |= other == "object_geom"
+            arm |= other in HAND_GEOMS
+        return obj, arm
 
-    def task_contact(self) -> bool:
-        """What fails a task during the motion: touching the box (box task). The grasp task is judged at
-        the end (the piece knocked over or pushed away)."""
-        return self.cfg.task == "box" and self.touches_box()
+    def task_contact(self) -> tuple[bool, bool]:
+        """What a box task's success depends on during the motion: the object's and the arm's contact with
+        the box (never in the grasp task, judged at the end: the piece knocked over or pushed away)."""
+        return self.touches_box() if self.cfg.task == "box" else (False, False)
 
-    def judge(self, touched: bool, piece_start: np.ndarray, hold=None) -> dict:
-        """Success at the end of a motion. Box: the object released (the weld off), given
+    def judge(self, touched: tuple[bool, bool], piece_start: np.ndarray, hold=None) -> dict:
+        """Success at the end of a motion. touched: whether the object, and whether the arm, touched the
+        box during it (task_contact, accumulated). Box: the object released (the weld off), given
         evaluation.release_steps with the arm holding ``hold`` (default: the last command), ends inside the
-        box, and neither the object nor the arm touched the box before. Grasp: the piece between thumb and
-        fingers, upright within evaluation.upright_deg and moved less than evaluation.piece_moved_m."""
+        box, and neither the object nor the arm touched the box before; ``success_object`` asks only that
+        the object did not touch it (the paper's "without touching its walls" read literally, a second
+        labelled row: under it the attractor alone, whose arm sweeps into the box, often succeeds too).
+        Grasp: the piece between thumb and fingers, upright within evaluation.upright_deg and moved less
+        than evaluation.piece_moved_m (``success_object`` the same)."""
         e = self.cfg.evaluation
         if self.cfg.task == "box":
+            object_touched, arm_touched = (bool(t) for t in touched)
             p = self.plant
             hold = np.asarray(p.ground_truth().applied_commands if hold is None else hold, float)
             p.set_equality_active("grasp", False)
             for _ in range(self.cfg.controller.release_steps):
                 p.step(hold)
             inside = self.object_in_box()
-            return {"success": bool(inside and not touched), "object_in_box": inside, "touched_box": bool(touched)}
+            return {"success": bool(inside and not object_touched and not arm_touched),
+                    "success_object": bool(inside and not object_touched), "object_in_box": inside,
+                    "object_touched_box": object_touched, "arm_touched_box": arm_touched}
         st = self.piece_state(piece_start)
         ok = st["between_thumb_and_fingers"] and st["tilt_deg"] < e.upright_deg and st["moved_m"] < e.piece_moved_m
-        return {"success": bool(ok), **st}
+        return {"success": bool(ok), "success_object": bool(ok), **st}
 
     def object_in_box(self) -> bool:
         pos, _ = self.plant.body_pose("object")

@@ -93,7 +93,7 @@ def record(scene: Scene, Q: np.ndarray, settle: int) -> tuple[np.ndarray, bool]:
     p = scene.plant
     scene.go_to(Q[0])
     piece0 = scene.piece_position()
-    theta, touched = [], False
+    theta, touched = [], np.zeros(2, bool)
     for q in np.vstack([Q, np.repeat(Q[-1:], settle, axis=0)]):
         o = p.step(q)
         theta.append(np.array(o.joint_positions))

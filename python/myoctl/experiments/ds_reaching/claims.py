@@ -19,7 +19,8 @@ _SUCCESS_NOTE = ("successes over the start grid (24 box / 21 grasp starts spread
                  "thumb and fingers, tilted < 15 deg, moved < 2 cm. Our scripted teacher, our arm4_reach scene; "
                  "the paper's constants (alpha 0.12, beta 0.06, alpha_gamma 0.06) over controller.time_scale "
                  "control steps (the paper gives no time unit). Mean over the seeds")
-_OBJECT_NOTE = ("the paper's 'without touching its walls' read literally, a second row: a box success needs only "
+_OBJECT_NOTE = ("the criterion as our issue words it ('the object ends inside the box without touching its walls') "
+                "read literally, a second row: a box success needs only "
                 "that the object did not touch the box (the arm may; under it the attractor alone, whose arm sweeps "
                 "into the box, succeeds often: see attractor_object_success_rate). ")
 _TASK = {"box": "putting the object into the box", "grasp": "reaching to grasp the chess piece"}

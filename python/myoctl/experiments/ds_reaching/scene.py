@@ -161,8 +161,9 @@ class Scene:
         box during it (task_contact, accumulated). Box: the object released (the weld off), given
         evaluation.release_steps with the arm holding ``hold`` (default: the last command), ends inside the
         box, and neither the object nor the arm touched the box before; ``success_object`` asks only that
-        the object did not touch it (the paper's "without touching its walls" read literally, a second
-        labelled row: under it the attractor alone, whose arm sweeps into the box, often succeeds too).
+        the object did not touch it (the criterion as this project's issue words it, "the object ends
+        inside the box without touching its walls", read literally; a second labelled row: under it the
+        attractor alone, whose arm sweeps into the box, often succeeds too).
         Grasp: the piece between thumb and fingers, upright within evaluation.upright_deg and moved less
         than evaluation.piece_moved_m (``success_object`` the same)."""
         e = self.cfg.evaluation

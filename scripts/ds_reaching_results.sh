@@ -45,3 +45,6 @@ $M sweep ds_reaching --preset grasp --grid model.initialisation=time,kmeans++ --
   --out $D/tuning_initialisation_grasp_seeds11_18
 $M sweep ds_reaching --preset box --grid model.initialisation=time,kmeans++ --seeds 1 --first-seed 0 $W \
   --out $D/tuning_initialisation_box
+# The time scale checked again at the time-based start (10 kept).
+$M sweep ds_reaching --preset grasp --grid controller.time_scale=8,10,12 --seeds 8 --first-seed 11 $W \
+  --out $D/tuning_time_scale_grasp_time_init_seeds11_18

@@ -19,6 +19,7 @@ import json
 import math
 import os
 import re
+from collections.abc import Mapping
 from typing import Any, Optional
 
 from . import experiments
@@ -119,15 +120,25 @@ def _groups(entry: dict) -> list[dict]:
     return out
 
 
+def _settings(prefix: str, value, out: dict) -> dict:
+    """Every leaf of a config tree as ``a.b`` keys: numbers, strings, flags and lists alike (tuples as lists,
+    as a config reads back from JSON)."""
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            _settings(f"{prefix}.{k}" if prefix else str(k), v, out)
+    else:
+        out[prefix] = list(value) if isinstance(value, (list, tuple)) else value
+    return out
+
+
 def _changes(spec, preset: str, config: dict) -> list[str]:
     """Settings of ``config`` that differ from its preset's (dotted keys)."""
     from .config import to_dict
-    from .sweep import flatten
 
     if not preset or preset not in spec.presets:
         return []
-    base = flatten("", to_dict(spec.presets[preset]), {})
-    ours = flatten("", config, {})
+    base = _settings("", to_dict(spec.presets[preset]), {})
+    ours = _settings("", config, {})
     return [f"{k}={ours.get(k)}" for k in ours if base.get(k) != ours.get(k)]
 
 

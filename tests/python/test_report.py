@@ -104,3 +104,16 @@ def test_every_file_the_readme_links_to_exists():
     assert local, "the README links to no file of the repository"
     missing = [t for t in local if not os.path.exists(os.path.join(REPO, t))]
     assert not missing, f"README links to missing files: {missing}"
+
+
+def test_a_result_names_every_setting_that_differs_from_its_preset():
+    from myoctl.config import to_dict, with_overrides
+    from myoctl.experiments import ds_reaching as dr
+
+    spec = type("Spec", (), {"presets": dr.PRESETS})
+    changed = with_overrides(dr.PRESETS["grasp"], {"model.initialisation": "kmeans++", "teacher.front_reach_m": 0.03})
+    assert sorted(report._changes(spec, "grasp", to_dict(changed))) == ["model.initialisation=kmeans++",
+                                                                         "teacher.front_reach_m=0.03"]
+    # A config read back from JSON (tuples as lists) differs in nothing.
+    import json
+    assert report._changes(spec, "grasp", json.loads(json.dumps(to_dict(dr.PRESETS["grasp"])))) == []

@@ -48,3 +48,6 @@ $M sweep ds_reaching --preset box --grid model.initialisation=time,kmeans++ --se
 # The time scale checked again at the time-based start (10 kept).
 $M sweep ds_reaching --preset grasp --grid controller.time_scale=8,10,12 --seeds 8 --first-seed 11 $W \
   --out $D/tuning_time_scale_grasp_time_init_seeds11_18
+# K's cap checked again at the time-based start (BIC takes the cap; 8 kept).
+$M sweep ds_reaching --preset grasp --grid model.max_components=8,12,16 --seeds 8 --first-seed 11 $W \
+  --out $D/tuning_max_components_grasp_time_init_seeds11_18

@@ -375,7 +375,7 @@ struct EmFit {
 // objective is kept), mapped back to the units of X.
 template <class NextLabels>
 EmFit fit_from_starts(const MatrixRef& X, const GaussianMixtureConfig& config, Index n_starts,
-                                NextLabels next_labels) {
+                      NextLabels next_labels) {
   const Index N = X.rows(), K = config.n_components;
   // EM runs on the rows scaled to unit variance per dimension, Z = (X - m) / s,
   // and the model is mapped back (mean m + s mu_z, covariance S Sigma_z S):

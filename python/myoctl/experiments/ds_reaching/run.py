@@ -140,7 +140,7 @@ def run(cfg: DsReachingConfig, seed: int = 0, hooks: dict | None = None) -> dict
         ok = [r["success"] for r in results]
         metrics[f"{kind}_success_rate"] = float(np.mean(ok))
         metrics[f"{kind}_successes"] = int(np.sum(ok))
-        if cfg.task == "box":  # the paper's criterion read literally (scene.judge)
+        if cfg.task == "box":  # the criterion as the issue words it, read literally (scene.judge)
             by_object = [r["success_object"] for r in results]
             metrics[f"{kind}_object_success_rate"] = float(np.mean(by_object))
             metrics[f"{kind}_object_successes"] = int(np.sum(by_object))
